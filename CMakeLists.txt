@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.20)
+project(v2vlp VERSION 0.1.0 DESCRIPTION "Vehicle-to-vehicle visible light positioning over Fast DDS" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(V2VLP_BUILD_TESTS "Build the tests" ON)
+option(V2VLP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(V2VLP_WITH_DDS "Build the Fast DDS layer (idl/, qos/, participants/)" ON)
+option(V2VLP_WITH_SUMO "Build the SUMO bridge (sim_bridge/)" ON)
+option(V2VLP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Warnings for the project's own targets only (generated IDL code is not ours to lint).
+add_library(v2vlp_warnings INTERFACE)
+target_compile_options(v2vlp_warnings INTERFACE -Wall -Wextra -Wpedantic)
+add_library(v2vlp::warnings ALIAS v2vlp_warnings)
+
+if(V2VLP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
+
+if(V2VLP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(localization)
+add_subdirectory(io)
+if(V2VLP_WITH_DDS)
+  add_subdirectory(idl)
+  add_subdirectory(qos)
+  add_subdirectory(participants)
+endif()
+if(V2VLP_WITH_DDS AND V2VLP_WITH_SUMO)
+  add_subdirectory(sim_bridge)
+endif()
+add_subdirectory(app)
+if(V2VLP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(V2VLP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# Package config so that another project can find_package(v2vlp) and link v2vlp::localization.
+install(EXPORT v2vlpTargets NAMESPACE v2vlp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/v2vlp)
+configure_package_config_file(cmake/v2vlpConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/v2vlpConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/v2vlp)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/v2vlpConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/v2vlpConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/v2vlpConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/v2vlp)

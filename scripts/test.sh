@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, runs every test; then the same
+# under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/.
+#   scripts/test.sh            both configurations
+#   V2VLP_NO_SANITIZE=1 scripts/test.sh   the plain build only
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+jobs="$(nproc 2>/dev/null || echo 2)"
+
+"$here/scripts/setup.sh" "$here/build"
+echo "== tests (RelWithDebInfo) =="
+ctest --test-dir "$here/build" --output-on-failure -j "$jobs" --timeout 600
+
+if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
+  # Benchmarks are not tests; the sanitizer build skips them.
+  CMAKE_BUILD_TYPE=Debug "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
+  echo "== tests (ASan + UBSan) =="
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900
+fi
