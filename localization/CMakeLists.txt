@@ -3,6 +3,8 @@ add_library(v2vlp_localization
   src/channel.cpp
   src/noise.cpp
   src/two_sample.cpp
+  src/trajectory.cpp
+  src/window_estimator.cpp
   src/characterization.cpp
 )
 add_library(v2vlp::localization ALIAS v2vlp_localization)

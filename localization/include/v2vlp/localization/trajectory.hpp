@@ -1,0 +1,61 @@
+#pragma once
+// A vehicle's motion over a short window, rebuilt from its beacons: compass headings and the
+// displacement of the vehicle centre since the previous beacon (accelerometer / odometry).
+//
+// Compass readings carry white noise per beacon (0.5 deg by default) and a constant bias. The
+// bias cancels in the heading *changes* the window needs; the white noise does not, so the
+// headings are smoothed by a least-squares polynomial in time (a quadratic over about a second
+// of driving is exact for constant yaw acceleration and averages the white noise down by
+// ~sqrt(n)).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "v2vlp/localization/vehicle.hpp"
+
+namespace v2vlp {
+
+struct BeaconSample {
+  double time_s = 0.0;
+  double yaw = 0.0;  // measured (compass) yaw of the vehicle, radians CCW from east
+  // Displacement of the vehicle centre since the previous beacon, in the body frame of the
+  // previous beacon (x forward, y left) [m]. Ignored for the first beacon of a window.
+  Eigen::Vector2d displacement = Eigen::Vector2d::Zero();
+};
+
+class LocalTrajectory {
+ public:
+  struct Options {
+    int heading_polynomial_degree = 2;  // 0 = mean heading, 1 = constant yaw rate, 2 = constant yaw acceleration
+  };
+
+  // Beacons must be sorted by time with distinct times (the caller's matcher guarantees it);
+  // throws std::invalid_argument otherwise or when empty.
+  LocalTrajectory(const std::vector<BeaconSample>& beacons, double reference_time_s);
+  LocalTrajectory(const std::vector<BeaconSample>& beacons, double reference_time_s, const Options& options);
+
+  double reference_time_s() const { return t_ref_; }
+  double first_time_s() const { return times_.front(); }
+  double last_time_s() const { return times_.back(); }
+  // Smoothed measured yaw at time t (absolute: includes the compass bias).
+  double smoothed_yaw(double t) const;
+  // The pose at time t in the frame of the pose at the reference time (identity at t_ref).
+  // Between beacons on the circular arc of constant speed and yaw rate that joins them;
+  // outside the beacons, the nearest such arc extended.
+  Pose2 relative_pose(double t) const;
+  // RMS of the compass readings about the smoothing polynomial [rad]: the white noise seen.
+  double heading_residual_rms() const { return residual_rms_; }
+  int beacon_count() const { return static_cast<int>(times_.size()); }
+
+ private:
+  Pose2 integrated_pose(double t) const;  // in the frame of the first beacon's smoothed pose
+  double t_ref_;
+  double yaw0_ = 0.0;                       // unwrap origin
+  Eigen::VectorXd coeffs_;                  // smoothed yaw - yaw0_ as a polynomial of (t - t_ref)
+  std::vector<double> times_;
+  std::vector<Eigen::Vector2d> positions_;  // centre positions in the frame of the first beacon
+  Pose2 ref_pose_;                          // integrated pose at t_ref
+  double residual_rms_ = 0.0;
+};
+
+}  // namespace v2vlp

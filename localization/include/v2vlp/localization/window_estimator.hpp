@@ -1,0 +1,135 @@
+#pragma once
+// The windowed estimator for real traffic (DESIGN.md, "Beyond two samples").
+//
+// Unknown: the neighbour's pose in the ego's body frame at a reference time (the newest
+// sample): centre position (x forward, y left) and relative heading. Every RSS sample of every
+// (neighbour LED, ego photodiode) pair in the window is tied to that unknown by both vehicles'
+// odometry (LocalTrajectory), and fitted by weighted least squares with a Huber loss, solved by
+// Eigen's Levenberg-Marquardt from several starts. A compass prior on the relative heading
+// closes the problem when the geometry alone does not (a single light, no turn).
+//
+// The same estimator on one instant is the snapshot mode: a light cluster (seed 002: several
+// LEDs at different mounts/boresights) or a multi-face receiver (seed 004: several differently
+// oriented photodiodes) determines the position without any rotation.
+//
+// Expected numerical outcomes are statuses; only invalid configuration throws.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "v2vlp/localization/channel.hpp"
+#include "v2vlp/localization/noise.hpp"
+#include "v2vlp/localization/trajectory.hpp"
+#include "v2vlp/localization/vehicle.hpp"
+
+namespace v2vlp {
+
+// One photodiode reading of one neighbour LED.
+struct RssObservation {
+  double time_s = 0.0;
+  std::uint32_t detector_id = 0;  // the ego's detector
+  std::uint32_t led_id = 0;       // the neighbour's emitter
+  double rss_w = 0.0;
+};
+
+// The neighbour's pose in the ego's body frame at the reference time.
+struct RelativeState {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  // neighbour centre: x forward, y left [m]
+  double heading = 0.0;                                // neighbour yaw - ego yaw, (-pi, pi]
+};
+
+// Everything one window update needs. The pointers are borrowed for the call.
+struct WindowProblem {
+  const VehicleConfig* neighbour = nullptr;        // its emitters
+  const LocalTrajectory* ego_motion = nullptr;     // ego pose at t relative to t_ref
+  const LocalTrajectory* neighbour_motion = nullptr;
+  std::vector<RssObservation> observations;
+  double reference_time_s = 0.0;
+  // Compass prior on the relative heading: mean (neighbour minus ego, any learned bias removed)
+  // and standard deviation [rad]. sigma <= 0 or infinite: no prior.
+  double heading_prior_mean = 0.0;
+  double heading_prior_sigma = 0.0;
+};
+
+class WindowEstimator {
+ public:
+  struct Options {
+    // Normalised residual (in noise sigmas) beyond which the loss grows linearly (Huber):
+    // one reading hit by a passing reflection or a clipped frame cannot drag the fit.
+    double huber_threshold = 3.0;
+    int max_function_evaluations = 200;
+    // Two local minima whose chi-square differs by less than this, and that lie farther apart
+    // than ambiguity_separation_m, make the output ambiguous (both are reported).
+    double ambiguity_delta_chi2 = 4.0;
+    double ambiguity_separation_m = 0.5;
+    // Solutions closer than this (centre to centre) are physically impossible: discarded.
+    double min_range_m = 0.5;
+    // Default starts when the caller gives none: this many bearings across each detector's FoV
+    // (the range from the reading at each), of which the refined_starts that fit best are
+    // refined by LM. Two of those in each basin keeps mirror minima visible.
+    int default_start_bearings = 36;
+    int refined_starts = 8;
+    // Readings with a predicted or measured value at or above this are saturated: dropped.
+    double saturation_w = 1e300;
+  };
+
+  enum class Status {
+    ok,
+    ambiguous,       // two distinct minima fit about equally well: both in `alternatives`
+    not_converged,   // LM stopped without meeting its tolerances
+    degenerate,      // the readings do not determine the pose (singular information)
+    no_observations  // nothing usable in the window (unknown ids, saturated, non-finite)
+  };
+
+  struct Result {
+    Status status = Status::no_observations;
+    RelativeState state;
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());  // x, y, heading
+    double chi2 = 0.0;              // sum of squared normalised residuals (without the robust loss)
+    int observations_used = 0;
+    int degrees_of_freedom = 0;
+    int evaluations = 0;
+    std::vector<RelativeState> alternatives;  // other minima, best first (ambiguous outputs)
+    std::string message;
+  };
+
+  // ego: the receiving vehicle (its detectors); noise: the receiver noise parameters used to
+  // weight the readings. Throws std::invalid_argument on invalid options or configuration.
+  WindowEstimator(const VehicleConfig& ego, const ShotThermalParams& noise);
+  WindowEstimator(const VehicleConfig& ego, const ShotThermalParams& noise, const Options& options);
+
+  // Fits the window from each start (and, when none is given, from a default fan of starts).
+  Result estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts = {}) const;
+
+  // Cramer-Rao bound of the same model at a given true state: (J^T W J + prior)^-1, rows and
+  // columns x, y, heading. Infinite diagonal when the information is singular.
+  Eigen::Matrix3d crlb(const WindowProblem& problem, const RelativeState& truth) const;
+
+  // The model's noiseless reading for one observation at a state, or the noise offset when no
+  // light arrives; NaN for unknown ids. Exposed so tests and simulators share the one model.
+  double predict(const WindowProblem& problem, const RssObservation& obs, const RelativeState& state) const;
+
+  const Options& options() const { return options_; }
+
+  struct Prepared;  // per-call precomputation (implementation detail)
+
+ private:
+  struct DetectorModel {
+    MountedDetector mounted;
+    ShotThermalNoise noise;
+  };
+  const DetectorModel* find_detector(std::uint32_t id) const;
+  Prepared prepare(const WindowProblem& problem, std::string* why_empty) const;
+  std::vector<RelativeState> default_starts(const WindowProblem& problem, const Prepared& prep) const;
+
+  std::vector<DetectorModel> detectors_;
+  Options options_;
+};
+
+const char* to_string(WindowEstimator::Status status);
+
+}  // namespace v2vlp

@@ -1,0 +1,108 @@
+#include "v2vlp/localization/trajectory.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "v2vlp/localization/angles.hpp"
+
+namespace v2vlp {
+
+LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, double reference_time_s)
+    : LocalTrajectory(beacons, reference_time_s, Options{}) {}
+
+LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, double t_ref, const Options& options)
+    : t_ref_(t_ref) {
+  if (beacons.empty()) throw std::invalid_argument("LocalTrajectory: no beacons");
+  if (options.heading_polynomial_degree < 0 || options.heading_polynomial_degree > 3)
+    throw std::invalid_argument("LocalTrajectory::Options::heading_polynomial_degree must be in [0, 3]");
+  for (std::size_t i = 0; i < beacons.size(); ++i) {
+    const auto& b = beacons[i];
+    if (!std::isfinite(b.time_s) || !std::isfinite(b.yaw) || !b.displacement.allFinite())
+      throw std::invalid_argument("LocalTrajectory: non-finite beacon");
+    if (i > 0 && !(b.time_s > beacons[i - 1].time_s))
+      throw std::invalid_argument("LocalTrajectory: beacons must have strictly increasing times");
+  }
+  const int n = static_cast<int>(beacons.size());
+  // Unwrap the headings along the window (a vehicle does not turn by pi between beacons).
+  yaw0_ = beacons.front().yaw;
+  Eigen::VectorXd unwrapped(n);
+  double prev = 0.0;
+  for (int i = 0; i < n; ++i) {
+    prev += i == 0 ? 0.0 : angle_diff(beacons[i - 1].yaw, beacons[i].yaw);
+    unwrapped[i] = prev;
+    times_.push_back(beacons[i].time_s);
+  }
+  // Least-squares polynomial of the heading in (t - t_ref), scaled to the window so that the
+  // Vandermonde matrix stays well conditioned; never more terms than beacons.
+  const int terms = std::min(options.heading_polynomial_degree + 1, n);
+  const double scale = std::max(1e-3, times_.back() - times_.front());
+  Eigen::MatrixXd a(n, terms);
+  for (int i = 0; i < n; ++i) {
+    const double x = (times_[i] - t_ref) / scale;
+    double p = 1.0;
+    for (int j = 0; j < terms; ++j, p *= x) a(i, j) = p;
+  }
+  coeffs_ = a.colPivHouseholderQr().solve(unwrapped);
+  if (n > terms) residual_rms_ = std::sqrt((a * coeffs_ - unwrapped).squaredNorm() / (n - terms));
+  for (int j = 1; j < terms; ++j) coeffs_[j] /= std::pow(scale, j);  // back to powers of (t - t_ref)
+
+  // Integrate the displacements with the smoothed headings.
+  positions_.resize(n);
+  positions_[0] = Eigen::Vector2d::Zero();
+  for (int i = 1; i < n; ++i) {
+    Pose2 prev_pose{positions_[i - 1], smoothed_yaw(times_[i - 1]) - yaw0_};
+    positions_[i] = prev_pose.position + prev_pose.rotation() * beacons[i].displacement;
+  }
+  ref_pose_ = integrated_pose(t_ref);
+}
+
+double LocalTrajectory::smoothed_yaw(double t) const {
+  const double x = t - t_ref_;
+  double y = 0.0;
+  for (int j = static_cast<int>(coeffs_.size()) - 1; j >= 0; --j) y = y * x + coeffs_[j];
+  return wrap_pi(yaw0_ + y);
+}
+
+Pose2 LocalTrajectory::integrated_pose(double t) const {
+  Pose2 p;
+  p.yaw = angle_diff(yaw0_, smoothed_yaw(t));
+  const std::size_t n = times_.size();
+  if (n == 1) {
+    p.position = positions_[0];
+    return p;
+  }
+  // Segment [i, i+1] containing t, or the first / last one for extrapolation.
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  i = std::clamp<std::size_t>(i, 1, n - 1) - 1;
+  const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  // Constant speed and yaw rate over the segment: the centre moves on a circular arc that turns
+  // by the heading change dpsi and ends at the measured displacement (the chord). In the chord's
+  // frame the point at fraction f is L / (2 sin(dpsi/2)) (sin(dpsi (f - 1/2)) + sin(dpsi/2),
+  // cos(dpsi/2) - cos(dpsi (f - 1/2))); a straight segment is its dpsi -> 0 limit.
+  const Eigen::Vector2d chord = positions_[i + 1] - positions_[i];
+  const double len = chord.norm();
+  const double dpsi = angle_diff(smoothed_yaw(times_[i]), smoothed_yaw(times_[i + 1]));
+  Eigen::Vector2d local;
+  if (std::abs(dpsi) < 1e-6) {
+    local = Eigen::Vector2d(len * f, 0.5 * len * dpsi * f * (1.0 - f));  // second-order series
+  } else {
+    const double g = len / (2.0 * std::sin(0.5 * dpsi));
+    const double u = dpsi * (f - 0.5);
+    local = Eigen::Vector2d(g * (std::sin(u) + std::sin(0.5 * dpsi)), g * (std::cos(0.5 * dpsi) - std::cos(u)));
+  }
+  const double chord_dir = len > 0.0 ? std::atan2(chord.y(), chord.x()) : 0.0;
+  p.position = positions_[i] + Pose2{Eigen::Vector2d::Zero(), chord_dir}.rotation() * local;
+  return p;
+}
+
+Pose2 LocalTrajectory::relative_pose(double t) const {
+  const Pose2 p = integrated_pose(t);
+  Pose2 r;
+  r.position = ref_pose_.to_body(p.position);
+  r.yaw = wrap_pi(p.yaw - ref_pose_.yaw);
+  return r;
+}
+
+}  // namespace v2vlp

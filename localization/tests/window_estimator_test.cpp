@@ -1,0 +1,364 @@
+// Forward-model tests of the trajectory reconstruction and the windowed estimator.
+#include "v2vlp/localization/window_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <cmath>
+
+#include "window_sim.hpp"
+
+namespace v2vlp {
+namespace {
+
+using testing::Motion;
+using testing::Scene;
+
+// Noiseless windows: LM stops at xtol 1e-12 relative; with residuals of exactly zero at the
+// truth it lands within ~1e-9 m. The promise is 1e-6 m.
+constexpr double kNoiselessWindowTolM = 1e-6;
+// Trajectory rebuilt from exact beacons on exact arcs: only rounding, ~1e-12 m over 20 m.
+constexpr double kTrajectoryTolM = 1e-9;
+
+// ---- LocalTrajectory ----
+
+TEST(LocalTrajectory, ReproducesAConstantTurnAtAndBetweenBeacons) {
+  Scene s;
+  s.ego_motion = Motion{{3.0, -2.0}, 0.4, 14.0, 0.25};
+  const auto beacons = s.beacons(s.ego_motion);
+  const LocalTrajectory tr(beacons, s.t_ref);
+  const Pose2 ref = s.ego_motion.at(s.t_ref);
+  for (double t = s.t_ref - s.window_s; t <= s.t_ref + 1e-9; t += 0.0037) {
+    const Pose2 truth = s.ego_motion.at(t);
+    const Pose2 rel = tr.relative_pose(t);
+    EXPECT_NEAR((rel.position - ref.to_body(truth.position)).norm(), 0.0, kTrajectoryTolM) << t;
+    EXPECT_NEAR(angle_diff(rel.yaw, wrap_pi(truth.yaw - ref.yaw)), 0.0, 1e-12) << t;
+  }
+  EXPECT_NEAR(tr.relative_pose(s.t_ref).position.norm(), 0.0, 1e-12);
+}
+
+TEST(LocalTrajectory, HeadingsAreUnwrappedAcrossPi) {
+  Scene s;
+  s.ego_motion = Motion{{0, 0}, kPi - 0.1, 10.0, 0.3};  // crosses the +-pi seam mid-window
+  const LocalTrajectory tr(s.beacons(s.ego_motion), s.t_ref);
+  const Pose2 ref = s.ego_motion.at(s.t_ref);
+  for (double t = s.t_ref - s.window_s; t <= s.t_ref; t += 0.01)
+    EXPECT_NEAR((tr.relative_pose(t).position - ref.to_body(s.ego_motion.at(t).position)).norm(), 0.0, kTrajectoryTolM);
+}
+
+TEST(LocalTrajectory, SmoothingAveragesCompassWhiteNoise) {
+  Scene s;
+  s.ego_motion = Motion{{0, 0}, 1.0, 10.0, 0.1};
+  Rng rng(4);
+  const double sigma = deg_to_rad(0.5);
+  const CompassNoise compass(0.0, sigma, rng);
+  double sq = 0.0;
+  const int runs = 200;
+  for (int i = 0; i < runs; ++i) {
+    const LocalTrajectory tr(s.beacons(s.ego_motion, &compass, &rng), s.t_ref);
+    sq += std::pow(angle_diff(s.ego_motion.at(s.t_ref).yaw, tr.smoothed_yaw(s.t_ref)), 2);
+  }
+  // A quadratic fit over 21 readings leaves ~sqrt(9/21) of the white noise at the window's end
+  // (its end-point variance factor); well below a single reading's sigma.
+  EXPECT_LT(std::sqrt(sq / runs), 0.8 * sigma);
+}
+
+TEST(LocalTrajectory, RejectsUnsortedOrEmptyBeacons) {
+  EXPECT_THROW(LocalTrajectory({}, 0.0), std::invalid_argument);
+  std::vector<BeaconSample> b(2);
+  b[0].time_s = 1.0;
+  b[1].time_s = 1.0;
+  EXPECT_THROW(LocalTrajectory(b, 1.0), std::invalid_argument);
+  b[1].time_s = 2.0;
+  b[1].yaw = std::nan("");
+  EXPECT_THROW(LocalTrajectory(b, 1.0), std::invalid_argument);
+}
+
+// ---- Windowed estimator ----
+
+struct Fit {
+  LocalTrajectory ego, nb;
+  WindowProblem problem;
+  Fit(const Scene& s, std::vector<RssObservation> obs, double prior_mean, double prior_sigma)
+      : ego(s.beacons(s.ego_motion), s.t_ref), nb(s.beacons(s.neighbour_motion), s.t_ref) {
+    problem.neighbour = &s.neighbour;
+    problem.ego_motion = &ego;
+    problem.neighbour_motion = &nb;
+    problem.observations = std::move(obs);
+    problem.reference_time_s = s.t_ref;
+    problem.heading_prior_mean = prior_mean;
+    problem.heading_prior_sigma = prior_sigma;
+  }
+};
+
+// A neighbour ahead in traffic: gap 3-20 m nose to tail, lateral offset up to a lane, both
+// moving (range change) and turning a little, as between two frames of real driving.
+Scene random_following_scene(Rng& rng, bool multiface) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, multiface);
+  s.neighbour = testing::car_with_tail_lights(2);
+  const double yaw = (u(rng) * 2 - 1) * kPi;
+  s.ego_motion = Motion{{0, 0}, yaw, 5 + 15 * u(rng), (u(rng) * 2 - 1) * 0.2};
+  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
+  const double gap = 3 + 17 * u(rng), lateral = (u(rng) * 2 - 1) * 3.0;
+  const double rel_heading = (u(rng) * 2 - 1) * deg_to_rad(10);
+  // Place the neighbour at t_ref, then run its motion backwards from there.
+  const Eigen::Vector2d nb_ref = e_ref.to_world(Eigen::Vector2d(4.5 + gap, lateral));
+  Motion nb{{0, 0}, 0.0, s.ego_motion.speed + (u(rng) * 2 - 1) * 2.0, (u(rng) * 2 - 1) * 0.2};
+  nb.yaw0 = wrap_pi(e_ref.yaw + rel_heading - nb.yaw_rate * s.t_ref);
+  nb.p0 = Eigen::Vector2d::Zero();
+  nb.p0 = nb_ref - nb.at(s.t_ref).position;
+  s.neighbour_motion = nb;
+  return s;
+}
+
+class WindowNoiseless : public ::testing::TestWithParam<bool> {};
+
+TEST_P(WindowNoiseless, RecoversTheTruthOverRandomFollowingScenes) {
+  const bool multiface = GetParam();
+  Rng rng(multiface ? 21 : 20);
+  int solved = 0, skipped = 0;
+  double worst = 0.0;
+  constexpr int kScenes = 300;
+  for (int i = 0; i < kScenes; ++i) {
+    const Scene s = random_following_scene(rng, multiface);
+    auto obs = s.observations();
+    if (obs.size() < 20) {  // the neighbour left the field of view for most of the window
+      ++skipped;
+      continue;
+    }
+    const RelativeState truth = s.truth();
+    Fit fit(s, std::move(obs), truth.heading, deg_to_rad(0.5));
+    const WindowEstimator est(s.ego, testing::default_noise_night());
+    const auto r = est.estimate(fit.problem);
+    ASSERT_TRUE(r.status == WindowEstimator::Status::ok || r.status == WindowEstimator::Status::ambiguous)
+        << i << ": " << to_string(r.status) << " " << r.message;
+    const double err = (r.state.position - truth.position).norm();
+    worst = std::max(worst, err);
+    ASSERT_LE(err, kNoiselessWindowTolM) << "scene " << i << " truth " << truth.position.transpose() << " got "
+                                         << r.state.position.transpose() << " chi2 " << r.chi2;
+    EXPECT_NEAR(angle_diff(truth.heading, r.state.heading), 0.0, 1e-6);
+    ++solved;
+  }
+  std::printf("%s: %d scenes solved, %d skipped (out of view), worst error %.3g m\n", multiface ? "multiface" : "single",
+              solved, skipped, worst);
+  EXPECT_GT(solved, kScenes / 2) << "the generator should mostly produce visible neighbours";
+}
+
+INSTANTIATE_TEST_SUITE_P(Receivers, WindowNoiseless, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Multiface" : "SinglePhotodiode"; });
+
+// The estimator's reported covariance, the Cramer-Rao bound and the spread of its errors over
+// noise draws must agree: the estimator is efficient at night SNR.
+TEST(WindowNoisy, EmpiricalCovarianceMatchesReportedCovarianceAndTheBound) {
+  Rng rng(99);
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, false);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.ego_motion = Motion{{0, 0}, 0.3, 12.0, 0.05};
+  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
+  Motion nb{{0, 0}, 0.0, 11.0, -0.02};
+  nb.yaw0 = e_ref.yaw + deg_to_rad(3) + 0.02 * s.t_ref;
+  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + 8.0, 0.8)) - nb.at(s.t_ref).position;
+  s.neighbour_motion = nb;
+  const RelativeState truth = s.truth();
+  const auto noise = testing::default_noise_night();
+  const WindowEstimator est(s.ego, noise);
+  const double prior_sigma = deg_to_rad(0.3);
+
+  Fit truth_fit(s, s.observations(), truth.heading, prior_sigma);
+  const Eigen::Matrix2d bound = est.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>();
+
+  constexpr int kDraws = 400;
+  std::vector<Eigen::Vector2d> errors;
+  Eigen::Matrix2d reported_sum = Eigen::Matrix2d::Zero();
+  std::normal_distribution<double> prior_noise(0.0, prior_sigma);
+  for (int i = 0; i < kDraws; ++i) {
+    Fit fit(s, s.observations(&noise, &rng), truth.heading + prior_noise(rng), prior_sigma);
+    const auto r = est.estimate(fit.problem);
+    ASSERT_EQ(r.status, WindowEstimator::Status::ok) << r.message;
+    errors.push_back(r.state.position - truth.position);
+    reported_sum += r.covariance.topLeftCorner<2, 2>();
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& e : errors) mean += e;
+  mean /= kDraws;
+  Eigen::Matrix2d emp = Eigen::Matrix2d::Zero();
+  for (const auto& e : errors) emp += (e - mean) * (e - mean).transpose();
+  emp /= (kDraws - 1);
+  const Eigen::Matrix2d reported = reported_sum / kDraws;
+  std::printf("bound trace %.4g m^2, reported %.4g, empirical %.4g, bias %.3g m\n", bound.trace(), reported.trace(),
+              emp.trace(), mean.norm());
+  // A variance estimated from 400 draws has a relative spread of sqrt(2/400) = 7 %; 25 % is
+  // beyond 3.5 of those. The reported covariance is the same formula at the estimate instead of
+  // the truth: at this SNR the two differ by well under 10 %.
+  EXPECT_NEAR(emp.trace() / bound.trace(), 1.0, 0.25);
+  EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
+  // No bias beyond 4 standard errors of the mean.
+  EXPECT_LT(mean.norm(), 4.0 * std::sqrt(bound.trace() / kDraws));
+}
+
+// ---- Snapshot modes ----
+
+TEST(WindowSnapshot, LightClusterLocalizesFromOneInstantAndItsCovarianceIsSeed002sJacobianCovariance) {
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, false);
+  s.neighbour = testing::car_with_tail_lights(2, /*brake_light=*/true);
+  s.ego_motion = Motion{{0, 0}, 0.0, 0.0, 0.0};
+  s.neighbour_motion = Motion{{2.25 + 2.25 + 6.0, 1.2}, deg_to_rad(4.0), 0.0, 0.0};
+  const RelativeState truth = s.truth();
+  const auto obs = s.observations(nullptr, nullptr, /*single_instant=*/true);
+  ASSERT_EQ(obs.size(), 3u);
+  const WindowEstimator est(s.ego, testing::default_noise_night());
+  // With a compass prior (1 deg: bias and white noise of two compasses) the fix is unique.
+  Fit with_compass(s, obs, truth.heading, deg_to_rad(1.0));
+  const auto rc = est.estimate(with_compass.problem);
+  ASSERT_EQ(rc.status, WindowEstimator::Status::ok) << rc.message;
+  EXPECT_LE((rc.state.position - truth.position).norm(), kNoiselessWindowTolM);
+
+  // Without it, three readings of three unknowns have a second exact solution here (the
+  // cluster seen from one side, turned the other way): reported, not guessed.
+  Fit fit(s, obs, 0.0, 0.0);
+  const auto amb = est.estimate(fit.problem);
+  ASSERT_EQ(amb.status, WindowEstimator::Status::ambiguous) << amb.message;
+  double best = (amb.state.position - truth.position).norm();
+  for (const auto& a : amb.alternatives) best = std::min(best, (a.position - truth.position).norm());
+  EXPECT_LE(best, kNoiselessWindowTolM) << "the truth is one of the reported minima";
+
+  // Started at the truth, the square system's covariance can be compared with seed 002's.
+  const auto r = est.estimate(fit.problem, {truth});
+  ASSERT_EQ(r.status, WindowEstimator::Status::ok) << r.message;
+  EXPECT_LE((r.state.position - truth.position).norm(), kNoiselessWindowTolM);
+
+  // Seed 002 Sec. III: P = J^-1 R J^-T with J the Jacobian of the readings with respect to the
+  // unknowns and R the noise covariance. Here J by central differences of predict().
+  Eigen::Matrix3d j;
+  const double h[3] = {1e-5, 1e-5, 1e-7};
+  for (int c = 0; c < 3; ++c) {
+    RelativeState plus = truth, minus = truth;
+    if (c < 2) {
+      plus.position[c] += h[c];
+      minus.position[c] -= h[c];
+    } else {
+      plus.heading += h[c];
+      minus.heading -= h[c];
+    }
+    for (int k = 0; k < 3; ++k)
+      j(k, c) = (est.predict(fit.problem, obs[k], plus) - est.predict(fit.problem, obs[k], minus)) / (2 * h[c]);
+  }
+  Eigen::Matrix3d rcov = Eigen::Matrix3d::Zero();
+  const ShotThermalNoise n(testing::default_noise_night(), s.ego.detectors[0].detector.area_m2);
+  for (int k = 0; k < 3; ++k) rcov(k, k) = std::pow(n.sigma_w(obs[k].rss_w), 2);
+  const Eigen::Matrix3d p = j.inverse() * rcov * j.inverse().transpose();
+  // Central differences are accurate to ~1e-8 relative here; 1e-4 leaves room for the
+  // conditioning of a 3x3 inverse.
+  EXPECT_LE((p - r.covariance).norm(), 1e-4 * p.norm());
+}
+
+class MultifaceSnapshot : public ::testing::TestWithParam<int> {};
+
+TEST_P(MultifaceSnapshot, OneLedSeenByThreeOrMoreFacesLocalizesFromOneInstant) {
+  const int faces = GetParam();
+  Scene s;
+  s.ego.station_id = 1;
+  for (int f = 0; f < faces; ++f) {
+    const double bore = deg_to_rad(-35.0 + 70.0 * f / (faces - 1));
+    s.ego.detectors.push_back({static_cast<std::uint32_t>(f), testing::default_photodiode(), Eigen::Vector2d(2.25, 0), bore});
+  }
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.neighbour.emitters.pop_back();  // one LED
+  s.ego_motion = Motion{{0, 0}, 1.0, 0.0, 0.0};
+  Rng rng(faces);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 50; ++i) {
+    const Pose2 e = s.ego_motion.at(s.t_ref);
+    const double psi = deg_to_rad(8.0) * u(rng);
+    s.neighbour_motion = Motion{e.to_world(Eigen::Vector2d(8.0 + 4.0 * u(rng), 1.5 * u(rng))), e.yaw + psi, 0.0, 0.0};
+    const RelativeState truth = s.truth();
+    const auto obs = s.observations(nullptr, nullptr, true);
+    if (static_cast<int>(obs.size()) < 3) continue;
+    Fit fit(s, obs, truth.heading, deg_to_rad(5.0));  // a weak compass prior only
+    const WindowEstimator est(s.ego, testing::default_noise_night());
+    const auto r = est.estimate(fit.problem);
+    ASSERT_NE(r.status, WindowEstimator::Status::degenerate) << r.message;
+    EXPECT_LE((r.state.position - truth.position).norm(), kNoiselessWindowTolM) << i;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Faces, MultifaceSnapshot, ::testing::Values(3, 5));
+
+// ---- Ambiguity and degenerate windows ----
+
+TEST(WindowAmbiguity, MirrorSymmetricTruthIsReportedAsAmbiguousWithBothMinima) {
+  // One LED and one photodiode, both on the vehicles' axes, moving straight along the same
+  // line: the neighbour at +y and its mirror at -y give identical readings at every sample.
+  Scene s;
+  s.ego.station_id = 1;
+  s.ego.detectors.push_back({0, testing::default_photodiode(), Eigen::Vector2d(2.25, 0), 0.0});
+  s.neighbour.station_id = 2;
+  s.neighbour.emitters.push_back({0, Emitter{1.0, Emitter::lambertian_order_from_half_angle(deg_to_rad(30))},
+                                  Eigen::Vector2d(-2.25, 0), kPi});
+  s.ego_motion = Motion{{0, 0}, 0.0, 12.0, 0.0};
+  s.neighbour_motion = Motion{{14.0, 1.5}, 0.0, 10.0, 0.0};  // closing in: the range changes
+  Fit fit(s, s.observations(), 0.0, deg_to_rad(0.5));
+  const WindowEstimator est(s.ego, testing::default_noise_night());
+  const auto r = est.estimate(fit.problem);
+  ASSERT_EQ(r.status, WindowEstimator::Status::ambiguous) << r.message;
+  ASSERT_FALSE(r.alternatives.empty());
+  const RelativeState truth = s.truth();
+  const Eigen::Vector2d mirror(truth.position.x(), -truth.position.y());
+  const double e_best = std::min((r.state.position - truth.position).norm(), (r.state.position - mirror).norm());
+  const double e_alt = std::min((r.alternatives[0].position - truth.position).norm(), (r.alternatives[0].position - mirror).norm());
+  EXPECT_LE(e_best, kNoiselessWindowTolM);
+  EXPECT_LE(e_alt, kNoiselessWindowTolM);
+  EXPECT_GT((r.state.position - r.alternatives[0].position).norm(), 2.0);
+}
+
+TEST(WindowDegenerate, OneReadingIsDegenerate) {
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, false);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.neighbour.emitters.pop_back();
+  s.neighbour_motion = Motion{{10.0, 0.5}, 0.0, 0.0, 0.0};
+  auto obs = s.observations(nullptr, nullptr, true);
+  ASSERT_EQ(obs.size(), 1u);
+  Fit fit(s, obs, 0.0, deg_to_rad(0.5));
+  const auto r = WindowEstimator(s.ego, testing::default_noise_night()).estimate(fit.problem);
+  EXPECT_EQ(r.status, WindowEstimator::Status::degenerate) << r.message;
+}
+
+TEST(WindowDegenerate, UnknownLedsAndSaturatedReadingsLeaveNoObservations) {
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, false);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.neighbour_motion = Motion{{10.0, 0.5}, 0.0, 0.0, 0.0};
+  auto obs = s.observations();
+  for (auto& o : obs) o.led_id += 10;
+  Fit fit(s, obs, 0.0, deg_to_rad(0.5));
+  const WindowEstimator est(s.ego, testing::default_noise_night());
+  EXPECT_EQ(est.estimate(fit.problem).status, WindowEstimator::Status::no_observations);
+
+  WindowEstimator::Options o;
+  o.saturation_w = 1e-12;  // everything saturates
+  Fit fit2(s, s.observations(), 0.0, deg_to_rad(0.5));
+  EXPECT_EQ(WindowEstimator(s.ego, testing::default_noise_night(), o).estimate(fit2.problem).status,
+            WindowEstimator::Status::no_observations);
+  Fit empty(s, {}, 0.0, 0.0);
+  EXPECT_EQ(est.estimate(empty.problem).status, WindowEstimator::Status::no_observations);
+}
+
+TEST(WindowEstimatorConfig, InvalidOptionsAndReceiversThrowAtConstruction) {
+  const VehicleConfig none;
+  EXPECT_THROW(WindowEstimator(none, testing::default_noise_night()), std::invalid_argument);
+  WindowEstimator::Options o;
+  o.huber_threshold = 0.0;
+  EXPECT_THROW(WindowEstimator(testing::car_with_front_receiver(1, false), testing::default_noise_night(), o),
+               std::invalid_argument);
+  VehicleConfig dup = testing::car_with_front_receiver(1, true);
+  dup.detectors[1].detector_id = dup.detectors[0].detector_id;
+  EXPECT_THROW(WindowEstimator(dup, testing::default_noise_night()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace v2vlp
