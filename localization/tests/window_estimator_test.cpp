@@ -362,3 +362,47 @@ TEST(WindowEstimatorConfig, InvalidOptionsAndReceiversThrowAtConstruction) {
 
 }  // namespace
 }  // namespace v2vlp
+
+namespace v2vlp {
+namespace {
+
+// DESIGN.md's table of the Cramer-Rao bound at the default sensors (leader with two 1 W tail
+// lights at +-0.7 m, 30 deg; follower with one 39.7 mm^2 front photodiode, FoV 70 deg, n = 1.5,
+// or three faces at -35/0/+35 deg; night; 100 samples over 1 s; static). The table is printed to
+// 1 mm, so each entry is matched to half a millimetre plus 5 % (the table's own rounding of the
+// noise parameters).
+struct DesignRow {
+  bool multiface;
+  double gap_m, heading_sigma_deg, position_sigma_m;
+};
+
+TEST(WindowCramerRao, ReproducesTheDesignNoteTable) {
+  const DesignRow rows[] = {
+      {false, 5, 1e-9, 0.001}, {false, 5, 0.1, 0.012}, {false, 5, 0.3, 0.035}, {false, 5, 0.71, 0.082},
+      {false, 10, 1e-9, 0.010}, {false, 10, 0.1, 0.021}, {false, 10, 0.3, 0.058}, {false, 10, 0.71, 0.136},
+      {false, 20, 1e-9, 0.144}, {false, 20, 0.1, 0.148}, {false, 20, 0.3, 0.177}, {false, 20, 0.71, 0.283},
+      {true, 5, 0.71, 0.001},   {true, 10, 0.71, 0.008},  {true, 20, 0.71, 0.055},
+      {true, 5, 5.0, 0.001},    {true, 10, 5.0, 0.008},   {true, 20, 5.0, 0.055},  // "the same with a 5 deg prior"
+  };
+  for (const auto& row : rows) {
+    testing::Scene s;
+    s.ego = testing::car_with_front_receiver(1, row.multiface);
+    s.neighbour = testing::car_with_tail_lights(2);
+    s.neighbour_motion = testing::Motion{{4.5 + row.gap_m, 0.0}, 0.0, 0.0, 0.0};
+    s.window_s = 0.99;  // 100 samples at 100 Hz
+    const LocalTrajectory e(s.beacons(s.ego_motion), s.t_ref), n(s.beacons(s.neighbour_motion), s.t_ref);
+    WindowProblem p;
+    p.neighbour = &s.neighbour;
+    p.ego_motion = &e;
+    p.neighbour_motion = &n;
+    p.observations = s.observations();
+    p.heading_prior_sigma = deg_to_rad(row.heading_sigma_deg);
+    const Eigen::Matrix3d c = WindowEstimator(s.ego, testing::default_noise_night()).crlb(p, s.truth());
+    const double sigma = std::sqrt(c(0, 0) + c(1, 1));
+    EXPECT_NEAR(sigma, row.position_sigma_m, 0.0005 + 0.05 * row.position_sigma_m)
+        << (row.multiface ? "multiface" : "single") << " gap " << row.gap_m << " m, heading " << row.heading_sigma_deg << " deg";
+  }
+}
+
+}  // namespace
+}  // namespace v2vlp
