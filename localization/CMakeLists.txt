@@ -5,6 +5,7 @@ add_library(v2vlp_localization
   src/two_sample.cpp
   src/trajectory.cpp
   src/window_estimator.cpp
+  src/heading_bias.cpp
   src/characterization.cpp
 )
 add_library(v2vlp::localization ALIAS v2vlp_localization)

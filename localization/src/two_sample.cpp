@@ -144,9 +144,11 @@ double log_ratio(double p1, double p2, double q1, double q2) {
   return std::abs(x) < 0.5 ? std::log1p(x) : std::log(q1 / q2);
 }
 
-// Sign-preserving power: the "mathematically possible" roots of seed 000 Fig. 7 use the
-// polynomial form, in which cos < 0 raised to an integer m keeps its sign.
-double signed_pow(double c, double m) { return std::copysign(std::pow(std::abs(c), m), c); }
+// Power over the whole circle: the "mathematically possible" roots of seed 000 Fig. 7 use the
+// polynomial form, c^m for integer m (even m: positive); non-integer m extends it by sign(c) |c|^m.
+double signed_pow(double c, double m) {
+  return m == std::floor(m) ? std::pow(c, m) : std::copysign(std::pow(std::abs(c), m), c);
+}
 
 }  // namespace
 

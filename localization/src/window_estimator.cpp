@@ -401,7 +401,18 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
-  const auto cov = invert_information(information(prep, best.x, nullptr));
+  const Eigen::Matrix3d h = information(prep, best.x, nullptr);
+  {
+    // Schur complement of the position block in the information without the prior.
+    Eigen::Matrix3d h_light = h;
+    if (prep.has_prior) h_light(2, 2) -= 1.0 / (prep.prior_sigma * prep.prior_sigma);
+    const Eigen::Matrix2d hpp = h_light.topLeftCorner<2, 2>();
+    const Eigen::FullPivLU<Eigen::Matrix2d> lu(hpp);
+    if (lu.isInvertible())
+      res.heading_information_from_light = std::max(
+          0.0, h_light(2, 2) - (h_light.block<1, 2>(2, 0) * lu.solve(h_light.block<2, 1>(0, 2)))(0, 0));
+  }
+  const auto cov = invert_information(h);
   if (!cov) {
     res.status = Status::degenerate;
     res.message = "the readings do not determine the pose (singular information matrix)";

@@ -94,6 +94,10 @@ class WindowEstimator {
     int degrees_of_freedom = 0;
     int evaluations = 0;
     std::vector<RelativeState> alternatives;  // other minima, best first (ambiguous outputs)
+    // Information on the relative heading carried by the readings alone (the prior left out,
+    // the position marginalised) [1/rad^2]: ~0 on a straight road, large through a turn. This is
+    // what lets a RelativeHeadingBias learn the compasses' bias.
+    double heading_information_from_light = 0.0;
     std::string message;
   };
 
