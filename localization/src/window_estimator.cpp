@@ -212,6 +212,16 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     return p;
   }
   int unknown = 0, saturated = 0, bad = 0;
+  // Readings of one instant share both vehicles' poses, and readings of one (LED, detector)
+  // pair share the channel constants: compute each once.
+  struct PairConstants {
+    std::uint32_t led, det;
+    double k, m, n, fov, cos_fov;
+  };
+  std::vector<PairConstants> pairs;
+  double pose_time = std::numeric_limits<double>::quiet_NaN();
+  Pose2 nb, eg;
+  p.rows.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
     const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
@@ -227,9 +237,17 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
       ++saturated;
       continue;
     }
-    const Channel ch(led->emitter, det->mounted.detector);
-    const Pose2 nb = problem.neighbour_motion->relative_pose(o.time_s);
-    const Pose2 eg = problem.ego_motion->relative_pose(o.time_s);
+    auto pc = std::find_if(pairs.begin(), pairs.end(), [&](const PairConstants& c) { return c.led == o.led_id && c.det == o.detector_id; });
+    if (pc == pairs.end()) {
+      const Channel ch(led->emitter, det->mounted.detector);
+      pairs.push_back({o.led_id, o.detector_id, ch.k(), ch.lambertian_order(), ch.noise_w(), ch.fov_rad(), std::cos(ch.fov_rad())});
+      pc = pairs.end() - 1;
+    }
+    if (!(o.time_s == pose_time)) {
+      pose_time = o.time_s;
+      nb = problem.neighbour_motion->relative_pose(o.time_s);
+      eg = problem.ego_motion->relative_pose(o.time_s);
+    }
     Prepared::Row r;
     r.led_in_nb_ref = nb.to_world(led->mount);
     r.led_yaw_in_nb_ref = nb.yaw + led->boresight_rad;
@@ -240,11 +258,11 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     r.pd_mount = det->mounted.mount;
     r.pd_yaw = det->mounted.boresight_rad;
     r.pd_dir = Eigen::Vector2d(std::cos(r.pd_yaw), std::sin(r.pd_yaw));
-    r.k = ch.k();
-    r.m = ch.lambertian_order();
-    r.n = ch.noise_w();
-    r.fov = ch.fov_rad();
-    r.cos_fov = std::cos(r.fov);
+    r.k = pc->k;
+    r.m = pc->m;
+    r.n = pc->n;
+    r.fov = pc->fov;
+    r.cos_fov = pc->cos_fov;
     r.z = o.rss_w;
     r.sigma = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
     p.rows.push_back(r);
@@ -362,8 +380,8 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     WindowFunctor f(prep, options_.huber_threshold);
     Eigen::LevenbergMarquardt<WindowFunctor> lm(f);
     lm.setMaxfev(options_.max_function_evaluations);
-    lm.setXtol(1e-12);
-    lm.setFtol(1e-14);
+    lm.setXtol(1e-10);  // relative step: 1 um at 10 m, far below any noise
+    lm.setFtol(1e-10);
     lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
     Eigen::VectorXd x(3);
     x << s.position.x(), s.position.y(), s.heading;
