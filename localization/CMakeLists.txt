@@ -6,6 +6,7 @@ add_library(v2vlp_localization
   src/trajectory.cpp
   src/window_estimator.cpp
   src/heading_bias.cpp
+  src/fixed_lights.cpp
   src/characterization.cpp
 )
 add_library(v2vlp::localization ALIAS v2vlp_localization)
