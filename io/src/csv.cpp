@@ -51,6 +51,8 @@ std::vector<std::string> split_csv_line(std::string_view line) {
       fields.emplace_back(was_quoted ? current : std::string(trim(current)));
       current.clear();
       was_quoted = false;
+    } else if (was_quoted && (c == ' ' || c == '\t' || c == '\r' || c == '\n')) {
+      // Blanks after a closing quote (e.g. the '\r' of a CRLF line) are not part of the field.
     } else {
       current += c;
     }
@@ -73,7 +75,10 @@ std::optional<double> parse_double(std::string_view text) {
 
 std::optional<long long> parse_integer(std::string_view text) {
   text = trim(text);
-  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  if (!text.empty() && text.front() == '+') {
+    text.remove_prefix(1);
+    if (!text.empty() && text.front() == '-') return std::nullopt;  // "+-5" is not a number
+  }
   if (text.empty()) return std::nullopt;
   long long v = 0;
   const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);

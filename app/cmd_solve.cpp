@@ -1,0 +1,271 @@
+// v2vlp solve: two-sample measurements from CSV (file or stdin) -> relative positions as CSV.
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "v2vlp/io/csv.hpp"
+#include "v2vlp/localization/angles.hpp"
+#include "v2vlp/localization/channel.hpp"
+#include "v2vlp/localization/two_sample.hpp"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kHelp = R"(usage: v2vlp solve [options] [FILE|-]
+
+Solves recorded two-sample measurements of one LED at one photodiode (seed 000, Section 4).
+Reads CSV from FILE, or from stdin when FILE is '-' or absent; writes CSV to stdout.
+
+Input: a header row, then one measurement per row. Columns are found by name (any order;
+unknown columns are ignored):
+  id                 row label, copied to the output (optional; the line number when absent/empty)
+  tx_power_w         LED optical power P_t [W], > 0
+  lambertian_order   LED Lambertian order m, > 0 (any real)
+  rx_area_m2         photodiode area A [m^2], > 0
+  rx_gain            filter times concentrator gain g, > 0
+  noise_w            residual offset N [W] (optional, default 0 when the column is absent or empty)
+  rx_fov_deg         photodiode field-of-view semi-angle [deg], in (0, 90] (optional, default 90)
+  tx_heading1_deg    LED boresight heading at sample 1 [deg clockwise from north]
+  rx_heading1_deg    photodiode boresight heading at sample 1 [deg clockwise from north]
+  rss1_w             reading at sample 1 [W]
+  tx_heading2_deg    LED boresight heading at sample 2
+  rx_heading2_deg    photodiode boresight heading at sample 2
+  rss2_w             reading at sample 2 [W]
+  range_change_m     eps = d2 - d1 from the accelerometers [m] (optional; empty or absent: unknown)
+The channel constant is K = tx_power_w * rx_area_m2 * rx_gain * (m + 1) / (2 pi); a calibrated
+A*g (v2vlp calibrate) goes in rx_area_m2 with rx_gain = 1.
+
+Method (chosen from the data): range_change when range_change_m is given and non-zero, else
+rx_rotation / tx_rotation / both_rotation by which boresight turned by more than
+--rotation-threshold-deg (heading differences wrap: 359 -> 1 deg is a 2 deg turn).
+
+Output header:
+  id,status,method,candidate,n_candidates,east_m,north_m,range_m,bearing_deg
+one row per candidate (candidate 0 .. n-1, 0 the preferred one). When there is none, a single
+row with n_candidates = 0 and the other numbers empty.
+  east_m, north_m  LED position minus photodiode position at sample 2, east and north [m]
+  range_m          their distance [m]
+  bearing_deg      direction photodiode -> LED [deg clockwise from north, 0..360)
+  status           ok | degenerate (no position information: no rotation, rss <= noise, ...) |
+                   no_solution (no candidate passes the physical filters) | invalid
+  method           rx_rotation | tx_rotation | both_rotation | range_change; empty for invalid
+                   rows (a rejected row is not dispatched)
+
+A malformed row (missing or non-numeric field, NaN/inf, non-positive power, order, area or
+gain, field of view outside (0, 90]) gets status invalid and one line on stderr naming its
+line, id and field; every other row is still solved.
+Exit status: 0 all rows valid, 1 some row rejected, 2 the input cannot be read (missing file,
+no header, a required column missing, bad option).
+)";
+
+struct Columns {
+  std::optional<std::size_t> id, noise, fov, range_change;
+  std::size_t power, order, area, gain, tx1, rx1, rss1, tx2, rx2, rss2;
+};
+
+// Quotes a field when CSV needs it.
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos && (s.empty() || (s.front() != ' ' && s.back() != ' ')))
+    return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+struct RowError {
+  std::string field, reason;
+};
+
+}  // namespace
+
+static int run_solve(int argc, char** argv) {
+  double min_range = v2vlp::TwoSampleSolver::Options{}.min_range_m;
+  double max_range = std::numeric_limits<double>::infinity();
+  double threshold_deg = v2vlp::rad_to_deg(v2vlp::TwoSampleSolver::Options{}.rotation_threshold_rad);
+  std::string input = "-";
+  po::options_description opts("Options");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("min-range", po::value(&min_range)->default_value(min_range),
+       "discard candidates closer than this [m] (seed 000: 1 cm)")
+      ("max-range", po::value(&max_range), "discard candidates farther than this [m] (default: no limit)")
+      ("rotation-threshold-deg", po::value(&threshold_deg)->default_value(threshold_deg, "0.0573 (1 mrad)"),
+       "a boresight turn at or below this counts as no rotation [deg]")
+      ("input", po::value(&input), "input CSV, '-' for stdin");
+  po::positional_options_description pos;
+  pos.add("input", 1);
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "v2vlp solve: " << e.what() << " (see v2vlp solve --help)\n";
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << kHelp << "\n" << opts << "\n";
+    return 0;
+  }
+
+  v2vlp::TwoSampleSolver::Options options;
+  options.min_range_m = min_range;
+  options.max_range_m = std::isinf(max_range) ? options.max_range_m : max_range;
+  options.rotation_threshold_rad = v2vlp::deg_to_rad(threshold_deg);
+  // Throws std::invalid_argument on bad options; main() reports it with exit status 2.
+  const v2vlp::TwoSampleSolver option_check(v2vlp::Channel::from_constants(1.0, 1.0, 0.0, v2vlp::kPi / 2.0), options);
+  (void)option_check;
+
+  std::ifstream file;
+  std::istream* in = &std::cin;
+  std::string source = "<stdin>";
+  if (input != "-") {
+    file.open(input);
+    if (!file) {
+      std::cerr << "v2vlp solve: cannot open '" << input << "'\n";
+      return 2;
+    }
+    in = &file;
+    source = input;
+  }
+
+  std::optional<v2vlp::io::CsvReader> reader;
+  Columns col{};
+  try {
+    reader.emplace(*in, source);
+    std::string missing;
+    const auto need = [&](const char* name) -> std::size_t {
+      if (auto c = reader->column(name)) return *c;
+      missing += missing.empty() ? name : std::string(", ") + name;
+      return 0;
+    };
+    col.power = need("tx_power_w");
+    col.order = need("lambertian_order");
+    col.area = need("rx_area_m2");
+    col.gain = need("rx_gain");
+    col.tx1 = need("tx_heading1_deg");
+    col.rx1 = need("rx_heading1_deg");
+    col.rss1 = need("rss1_w");
+    col.tx2 = need("tx_heading2_deg");
+    col.rx2 = need("rx_heading2_deg");
+    col.rss2 = need("rss2_w");
+    if (!missing.empty()) {
+      std::cerr << "v2vlp solve: " << source << ":1: required column(s) missing from the header: " << missing << "\n";
+      return 2;
+    }
+    col.id = reader->column("id");
+    col.noise = reader->column("noise_w");
+    col.fov = reader->column("rx_fov_deg");
+    col.range_change = reader->column("range_change_m");
+  } catch (const v2vlp::io::CsvError& e) {
+    std::cerr << "v2vlp solve: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::ostream& out = std::cout;
+  out << "id,status,method,candidate,n_candidates,east_m,north_m,range_m,bearing_deg\n";
+  std::size_t rejected = 0, rows = 0;
+  const auto reject = [&](std::size_t line, const std::string& id, bool has_id, const std::string& field,
+                          const std::string& reason) {
+    ++rejected;
+    std::cerr << "v2vlp solve: " << source << ":" << line << ": ";
+    if (has_id) std::cerr << "row '" << id << "': ";
+    if (!field.empty()) std::cerr << "field '" << field << "': ";
+    std::cerr << reason << "\n";
+    out << csv_field(id) << ",invalid,,,0,,,,\n";
+  };
+
+  v2vlp::io::CsvRow row;
+  for (;;) {
+    try {
+      if (!reader->next(row)) break;
+    } catch (const v2vlp::io::CsvError& e) {
+      ++rows;
+      reject(e.line(), std::to_string(e.line()), false, e.field(), e.reason());
+      continue;
+    }
+    ++rows;
+    const bool has_id = col.id && !reader->empty(row, *col.id);
+    const std::string id = has_id ? std::string(reader->text(row, *col.id)) : std::to_string(row.line);
+
+    v2vlp::TwoSampleMeasurement meas;
+    std::optional<v2vlp::Channel> channel;
+    try {
+      const auto positive = [&](std::size_t c) {
+        const double v = reader->finite(row, c);
+        if (!(v > 0.0)) reader->fail(row, c, "must be > 0 (got " + v2vlp::io::format_double(v) + ")");
+        return v;
+      };
+      v2vlp::Emitter led;
+      led.power_w = positive(col.power);
+      led.lambertian_order = positive(col.order);
+      v2vlp::Detector pd;
+      pd.area_m2 = positive(col.area);
+      pd.gain = positive(col.gain);
+      pd.noise_w = reader->optional_finite(row, col.noise).value_or(0.0);
+      const double fov_deg = reader->optional_finite(row, col.fov).value_or(90.0);
+      if (!(fov_deg > 0.0 && fov_deg <= 90.0))
+        reader->fail(row, *col.fov, "must be in (0, 90] deg (got " + v2vlp::io::format_double(fov_deg) + ")");
+      // 90 deg in radians can round one ulp above pi/2; the admissible range is (0, pi/2].
+      pd.fov_rad = std::min(v2vlp::deg_to_rad(fov_deg), v2vlp::kPi / 2.0);
+      meas.led_yaw1 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.tx1));
+      meas.pd_yaw1 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.rx1));
+      meas.rss1_w = reader->finite(row, col.rss1);
+      meas.led_yaw2 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.tx2));
+      meas.pd_yaw2 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.rx2));
+      meas.rss2_w = reader->finite(row, col.rss2);
+      meas.range_change_m = reader->optional_finite(row, col.range_change);
+      // Each factor passed its own check, so only their product K = P_t A g (m + 1) / (2 pi)
+      // can still be out of range (overflow to inf, underflow to 0).
+      const char* const k_fields = "tx_power_w, rx_area_m2, rx_gain, lambertian_order";
+      try {
+        channel.emplace(led, pd);  // K from the one model
+      } catch (const std::invalid_argument& e) {
+        throw RowError{k_fields, std::string("their channel constant K is out of range: ") + e.what()};
+      }
+      if (!(std::isfinite(channel->k()) && channel->k() > 0.0))
+        throw RowError{k_fields, "their channel constant K = P_t A g (m + 1) / (2 pi) is " +
+                                     v2vlp::io::format_double(channel->k()) + ", not a finite positive number"};
+    } catch (const v2vlp::io::CsvError& e) {
+      reject(row.line, id, has_id, e.field(), e.reason());
+      continue;
+    } catch (const RowError& e) {
+      reject(row.line, id, has_id, e.field, e.reason);
+      continue;
+    }
+
+    const v2vlp::TwoSampleSolution sol = v2vlp::TwoSampleSolver(*channel, options).solve(meas);
+    if (sol.status == v2vlp::SolveStatus::invalid) {
+      // Every field passed the checks above, so this is the solver's own verdict.
+      reject(row.line, id, has_id, "", "rejected by the solver: " + sol.message);
+      continue;
+    }
+    const std::string head = csv_field(id) + "," + v2vlp::to_string(sol.status) + "," + v2vlp::to_string(sol.method) + ",";
+    const std::string count = std::to_string(sol.candidates.size());
+    if (sol.candidates.empty()) {
+      out << head << "," << count << ",,,,\n";
+      continue;
+    }
+    for (std::size_t i = 0; i < sol.candidates.size(); ++i) {
+      const auto& c = sol.candidates[i];
+      using v2vlp::io::format_double;
+      out << head << i << "," << count << "," << format_double(c.position.x()) << "," << format_double(c.position.y())
+          << "," << format_double(c.range_m) << "," << format_double(v2vlp::yaw_to_heading_deg(c.bearing_rad)) << "\n";
+    }
+  }
+  out.flush();
+  if (in->bad()) {
+    std::cerr << "v2vlp solve: " << source << ": read error after " << rows << " rows\n";
+    return 2;
+  }
+  return rejected > 0 ? 1 : 0;
+}
+
+V2VLP_COMMAND("solve", "solve two-sample measurements (CSV in, relative positions out)", run_solve);
