@@ -54,6 +54,9 @@ Channel::Channel(const Emitter& emitter, const Detector& detector) {
   detector.validate();
   m_ = emitter.lambertian_order;
   k_ = emitter.power_w * detector.area_m2 * detector.gain * (m_ + 1.0) / (2.0 * kPi);
+  // Each factor can be valid while the product over- or underflows (1e200 W x 1e200 m^2).
+  require(positive_finite(k_), "channel constant K = P_t A g (m+1) / 2pi (emitter.power_w, detector.area_m2, detector.gain)",
+          "finite and > 0", k_);
   n_ = detector.noise_w;
   fov_ = detector.fov_rad;
 }

@@ -79,3 +79,12 @@ TEST(Channel, InvalidEmitterOrDetectorThrowsNamingTheField) {
 
 }  // namespace
 }  // namespace v2vlp
+
+namespace v2vlp {
+namespace {
+TEST(Channel, ChannelConstantThatOverflowsThrowsEvenWhenEachFactorIsValid) {
+  EXPECT_THROW(Channel(Emitter{1e200, 1.0}, Detector{1e200, 1e10, 1.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(Channel(Emitter{1e-200, 1.0}, Detector{1e-200, 1.0, 1.0, 0.0}), std::invalid_argument);
+}
+}  // namespace
+}  // namespace v2vlp
