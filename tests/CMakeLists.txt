@@ -1,0 +1,9 @@
+# Cross-module and end-to-end tests (each module keeps its unit tests in <module>/tests/).
+# CLI tests of the `v2vlp` executable live in tests/cli/.
+add_subdirectory(cli)
+add_subdirectory(package)
+add_subdirectory(sumo)  # real-SUMO integration tests; empty unless V2VLP_WITH_SUMO
+add_subdirectory(study)
+if(V2VLP_WITH_DDS)
+  add_subdirectory(dds)
+endif()
