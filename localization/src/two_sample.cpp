@@ -43,6 +43,10 @@ constexpr std::uintmax_t kMaxRootIterations = 200;
 // Scan points are kept this far (relative to the arc) inside an open arc, where a log-cosine
 // is still finite.
 constexpr double kArcInset = 1e-12;
+// Angular gain cos^m(phi) cos(theta) below which an unfiltered root is a dark point: near a
+// vanishing cosine the root itself is located only to ~sqrt(eps), which leaves the gain up to
+// ~1e-13; 1e-12 is still 120 dB down any beam, far below any receiver.
+constexpr double kMinAngularGain = 1e-12;
 
 TwoSampleSolution make_result(TwoSampleMethod method, SolveStatus status, std::string message) {
   TwoSampleSolution s;
@@ -312,7 +316,10 @@ TwoSampleSolution TwoSampleSolver::solve_both_rotation(const TwoSampleMeasuremen
   for (double b : roots) {
     const double phi1 = wrap_pi(b + kPi - m.led_yaw1), th1 = wrap_pi(b - m.pd_yaw1);
     const double g1 = signed_pow(std::cos(phi1), mm) * std::cos(th1);
-    if (!(g1 > 0.0)) continue;  // an imaginary range: not a real solution
+    // g1 < 0: an imaginary range, not a real solution. Over the whole circle (no filters) there
+    // are also roots where a cosine vanishes in both terms of the equation: the light is dark
+    // at both samples, the range is 0 and the sign of g1 is rounding. Neither is a position.
+    if (!(g1 > (options_.physical_filters ? 0.0 : kMinAngularGain))) continue;
     const double range = std::sqrt(k * g1 / q1);
     const auto c = make_candidate(b, range, m);
     if (options_.physical_filters) {

@@ -374,3 +374,38 @@ TEST(TwoSampleSolverOptions, WithoutPhysicalFiltersBothRotationKeepsAtLeastTheFi
 
 }  // namespace
 }  // namespace v2vlp
+
+namespace v2vlp {
+namespace {
+// The default scan (with its dip search between samples) must find every root a 64x finer scan
+// finds, filtered and unfiltered: two close roots are the case a coarse scan could miss.
+TEST(TwoSampleSolverOptions, DefaultScanFindsTheSameRootsAsAFineScan) {
+  Generator gen(4242);
+  TwoSampleSolver::Options fine;
+  fine.scan_intervals = 64 * TwoSampleSolver::Options{}.scan_intervals;
+  TwoSampleSolver::Options raw, raw_fine = fine;
+  raw.physical_filters = raw_fine.physical_filters = false;
+  int differ = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Draw d = gen.draw(Kind::both, Flavour::typical, i);
+    for (const auto& [coarse_o, fine_o] : {std::pair{TwoSampleSolver::Options{}, fine}, std::pair{raw, raw_fine}}) {
+      const auto a = TwoSampleSolver(d.channel, coarse_o).solve_both_rotation(d.meas);
+      const auto b = TwoSampleSolver(d.channel, fine_o).solve_both_rotation(d.meas);
+      if (a.roots_before_filters != b.roots_before_filters || a.candidates.size() != b.candidates.size()) {
+        ++differ;
+        ADD_FAILURE() << "draw " << i << " filters=" << coarse_o.physical_filters << ": coarse " << a.roots_before_filters
+                      << " roots " << a.candidates.size() << " candidates, fine " << b.roots_before_filters << " roots "
+                      << b.candidates.size() << " candidates";
+        continue;
+      }
+      // Filtered (what users get): the same positions. Unfiltered, only the count is compared:
+      // its extra roots sit near dark points (a cosine ~ 0, ranges of millimetres), where a root
+      // is located only to ~sqrt(eps) and means nothing physically.
+      if (coarse_o.physical_filters)
+        for (const auto& cb : b.candidates) EXPECT_LE(best_error(a, cb.position), kNoiselessTolM) << i;
+    }
+  }
+  EXPECT_EQ(differ, 0);
+}
+}  // namespace
+}  // namespace v2vlp

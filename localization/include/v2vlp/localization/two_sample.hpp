@@ -65,7 +65,7 @@ class TwoSampleSolver {
     double max_range_m = 1e300;
     // Sub-intervals of the admissible arc scanned for sign changes before TOMS 748 refines each
     // bracket (both_rotation). Two roots closer than arc/scan_intervals can be missed.
-    int scan_intervals = 2048;
+    int scan_intervals = 256;
     // When false, both_rotation keeps every root with a real range, whatever its angles
     // (the "without physical constraints" count of seed 000 Fig. 7b).
     bool physical_filters = true;
