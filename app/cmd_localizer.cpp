@@ -1,0 +1,96 @@
+// v2vlp localizer: one vehicle's LocalizationService on its own participant, until interrupted.
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "command.hpp"
+#include "v2vlp/io/fleet.hpp"
+#include "v2vlp/localization/angles.hpp"
+#include "v2vlp/participants/localization_service.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+
+namespace {
+
+namespace po = boost::program_options;
+namespace vp = v2vlp::participants;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_localizer_signal(int) { g_stop = true; }
+
+void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats& s) {
+  os << "v2vlp localizer " << station << ": beacons " << s.input.beacons_accepted << "/" << s.input.beacons_received
+     << ", samples matched " << s.input.samples_matched << "/" << s.input.samples_received << ", poses published "
+     << s.poses_published << " (unpaired " << s.estimator.unpaired << ", moved " << s.estimator.moved
+     << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << ")";
+  for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r)
+    if (s.input.rejected[r]) os << ", " << vp::to_string(static_cast<vp::RejectReason>(r)) << " " << s.input.rejected[r];
+  os << "\n";
+}
+
+int run_localizer(int argc, char** argv) {
+  std::string fleet_file, participant_profile;
+  std::uint32_t station_id = 0;
+  int domain = 0;
+  double stats_interval = 0.0, min_rotation_deg = 0.0, max_gap = 0.0;
+  vp::LocalizationServiceOptions options;
+  po::options_description opts(
+      "v2vlp localizer --fleet FLEET.json --station-id ID [options]\n"
+      "Runs vehicle ID's localization service: subscribes to v2vlp/beacon and to this vehicle's\n"
+      "v2vlp/photodiode samples, publishes v2vlp/relative_pose, until SIGINT or SIGTERM.\n\nOptions");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("fleet", po::value(&fleet_file)->required(), "FLEET.json: this vehicle's photodiodes")
+      ("station-id", po::value(&station_id)->required(), "this vehicle's station id (in the fleet file)")
+      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
+      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
+      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
+       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)")
+      ("min-rotation-deg", po::value(&min_rotation_deg)->default_value(v2vlp::rad_to_deg(options.two_sample.min_rotation_rad)),
+       "smallest boresight rotation that makes a pair informative [deg]")
+      ("max-beacon-gap", po::value(&max_gap)->default_value(options.matcher.max_beacon_gap_s),
+       "widest beacon bracket interpolated across [s]")
+      ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, opts), vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  std::optional<std::string> profiles;
+  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
+  options.matcher.max_beacon_gap_s = max_gap;
+
+  const auto fleet = v2vlp::io::read_fleet_file(fleet_file);
+  const v2vlp::VehicleConfig* ego = fleet.find(station_id);
+  if (!ego) throw std::invalid_argument("--station-id " + std::to_string(station_id) + ": not in " + fleet_file);
+
+  std::signal(SIGINT, on_localizer_signal);
+  std::signal(SIGTERM, on_localizer_signal);
+  std::cerr << "v2vlp localizer " << station_id << ": starting" << std::endl;
+  const std::string profiles_file = vp::load_profiles(profiles);
+  vp::OwnedParticipant participant(domain, participant_profile);
+  vp::LocalizationService service(participant.get(), *ego, options);
+  std::cerr << "v2vlp localizer " << station_id << ": running on domain " << domain << " (QoS " << profiles_file
+            << ")\n";
+  using clock = std::chrono::steady_clock;
+  auto next_stats = clock::now() + std::chrono::duration<double>(stats_interval);
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (stats_interval > 0.0 && clock::now() >= next_stats) {
+      print_stats(std::cerr, station_id, service.stats());
+      next_stats += std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(stats_interval));
+    }
+  }
+  print_stats(std::cerr, station_id, service.stats());
+  return 0;
+}
+
+}  // namespace
+
+V2VLP_COMMAND("localizer", "run one vehicle's localization service (relative poses over DDS)", run_localizer);

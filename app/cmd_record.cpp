@@ -1,0 +1,97 @@
+// v2vlp record: writes every RelativePose on the domain to a CSV file.
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "command.hpp"
+#include "v2vlp/io/csv.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/subscribers.hpp"
+
+namespace {
+
+namespace po = boost::program_options;
+namespace vp = v2vlp::participants;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_record_signal(int) { g_stop = true; }
+
+constexpr const char* kHeader =
+    "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status";
+
+int run_record(int argc, char** argv) {
+  std::string out_file, participant_profile;
+  int domain = 0;
+  po::options_description opts(
+      "v2vlp record --out FILE.csv [options]\n"
+      "Writes every v2vlp/relative_pose sample received as one CSV row:\n"
+      "  " + std::string(kHeader) + "\n"
+      "until SIGINT/SIGTERM or --until-idle.\n\nOptions");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("out", po::value(&out_file)->required(), "the CSV file to write")
+      ("until-idle", po::value<double>(), "exit after this many seconds without a sample (counted from the start) [s]")
+      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
+      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
+      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
+       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, opts), vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  std::optional<std::string> profiles;
+  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  std::optional<double> until_idle;
+  if (vm.count("until-idle")) {
+    until_idle = vm["until-idle"].as<double>();
+    if (!(std::isfinite(*until_idle) && *until_idle > 0.0)) throw std::invalid_argument("--until-idle must be > 0");
+  }
+
+  std::ofstream out(out_file);
+  if (!out) throw std::runtime_error("cannot write " + out_file);
+  out << kHeader << "\n" << std::flush;
+
+  std::signal(SIGINT, on_record_signal);
+  std::signal(SIGTERM, on_record_signal);
+  vp::load_profiles(profiles);
+  using clock = std::chrono::steady_clock;
+  std::mutex mutex;  // the callback runs on a DDS thread
+  auto last_sample = clock::now();
+  std::uint64_t rows = 0;
+  vp::OwnedParticipant participant(domain, participant_profile);
+  {
+    using v2vlp::io::format_double;
+    vp::RelativePoseSubscription subscription(participant.get(), [&](const v2vlp::msg::RelativePose& p) {
+      std::lock_guard<std::mutex> lock(mutex);
+      out << format_double(p.time_s()) << ',' << p.ego_station_id() << ',' << p.neighbour_station_id() << ','
+          << format_double(p.x_forward_m()) << ',' << format_double(p.y_left_m()) << ','
+          << format_double(p.relative_heading_deg()) << ',' << format_double(p.range_m()) << ',' << p.method()
+          << ',' << p.status() << '\n';
+      ++rows;
+      last_sample = clock::now();
+    });
+    while (!g_stop) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::lock_guard<std::mutex> lock(mutex);
+      out.flush();  // a killed recorder keeps what it received
+      if (until_idle && clock::now() - last_sample > std::chrono::duration<double>(*until_idle)) break;
+    }
+  }
+  out.flush();
+  std::cerr << "v2vlp record: " << rows << " relative poses written to " << out_file << "\n";
+  return out ? 0 : 1;
+}
+
+}  // namespace
+
+V2VLP_COMMAND("record", "write every relative pose received to a CSV file", run_record);

@@ -1,0 +1,106 @@
+// v2vlp vehicle: replays a recorded log (beacons + photodiode samples) onto DDS, keeping the log's
+// time stamps as source times.
+#include <atomic>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include "command.hpp"
+#include "v2vlp/io/fleet.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/publishers.hpp"
+#include "v2vlp/participants/replay_log.hpp"
+
+namespace {
+
+namespace po = boost::program_options;
+namespace vp = v2vlp::participants;
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_vehicle_signal(int) { g_stop = true; }
+
+int run_vehicle(int argc, char** argv) {
+  std::string fleet_file, replay_dir, participant_profile;
+  std::optional<std::string> profiles;
+  double rate = 1.0, wait_timeout = 10.0;
+  int domain = 0, wait_readers = 0;
+  po::options_description opts(
+      "v2vlp vehicle --fleet FLEET.json --replay DIR [options]\n"
+      "Publishes the beacons (DIR/beacons.csv) and photodiode samples (DIR/photodiode.csv) of a recorded\n"
+      "log on v2vlp/beacon and v2vlp/photodiode, in time order, paced by the log's time stamps\n"
+      "(which travel as the samples' source times). Malformed rows are reported and skipped.\n\nOptions");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("fleet", po::value(&fleet_file)->required(), "FLEET.json: the vehicles' sizes and LEDs (for the beacons)")
+      ("replay", po::value(&replay_dir)->required(), "directory with beacons.csv and photodiode.csv")
+      ("rate", po::value(&rate)->default_value(1.0), "replay speed: 1 = real time, 2 = twice as fast")
+      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
+      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
+      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
+       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)")
+      ("wait-readers", po::value(&wait_readers)->default_value(0),
+       "before replaying, wait until this many readers matched both topics")
+      ("wait-timeout", po::value(&wait_timeout)->default_value(10.0), "at most this long for --wait-readers [s]");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, opts), vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  if (!(std::isfinite(rate) && rate > 0.0)) throw std::invalid_argument("--rate must be finite and > 0");
+  if (!(std::isfinite(wait_timeout) && wait_timeout >= 0.0)) throw std::invalid_argument("--wait-timeout must be >= 0");
+
+  const auto fleet = v2vlp::io::read_fleet_file(fleet_file);
+  const auto log = vp::read_replay_log(replay_dir, fleet.vehicles);
+  for (const auto& e : log.errors) std::cerr << "v2vlp vehicle: skipped: " << e << "\n";
+  std::cerr << "v2vlp vehicle: " << log.beacons << " beacons, " << log.samples << " photodiode samples, "
+            << log.errors.size() << " rows skipped\n";
+
+  const std::string profiles_file = vp::load_profiles(profiles);
+  std::cerr << "v2vlp vehicle: QoS profiles " << profiles_file << "\n";
+  vp::OwnedParticipant participant(domain, participant_profile);
+  {
+    vp::BeaconPublisher beacons(participant.get());
+    vp::PhotodiodePublisher samples(participant.get());
+    std::signal(SIGINT, on_vehicle_signal);
+    std::signal(SIGTERM, on_vehicle_signal);
+
+    using clock = std::chrono::steady_clock;
+    if (wait_readers > 0) {
+      const auto deadline = clock::now() + std::chrono::duration<double>(wait_timeout);
+      while (!g_stop && (beacons.matched_readers() < wait_readers || samples.matched_readers() < wait_readers)) {
+        if (clock::now() > deadline) {
+          std::cerr << "v2vlp vehicle: only " << std::min(beacons.matched_readers(), samples.matched_readers())
+                    << " of " << wait_readers << " readers matched after " << wait_timeout << " s\n";
+          return 1;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+    std::size_t published = 0, refused = 0;
+    if (!log.events.empty()) {
+      const double t0 = log.events.front().time_s;
+      const auto start = clock::now();
+      for (const auto& e : log.events) {
+        if (g_stop) break;
+        std::this_thread::sleep_until(start + std::chrono::duration_cast<clock::duration>(
+                                                  std::chrono::duration<double>((e.time_s - t0) / rate)));
+        const bool ok = e.is_beacon ? beacons.publish(e.beacon) : samples.publish(e.sample);
+        ++(ok ? published : refused);
+      }
+    }
+    std::cerr << "v2vlp vehicle: published " << published << " samples" << (refused ? ", DDS refused " : "")
+              << (refused ? std::to_string(refused) : std::string()) << (g_stop ? " (interrupted)" : "") << "\n";
+  }
+  return log.errors.empty() ? 0 : 3;
+}
+
+}  // namespace
+
+V2VLP_COMMAND("vehicle", "replay a recorded log (beacons, photodiode samples) onto DDS", run_vehicle);

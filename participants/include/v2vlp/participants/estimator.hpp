@@ -1,0 +1,97 @@
+#pragma once
+// The estimator seam of LocalizationService, free of DDS: matched samples in, relative poses out.
+// TwoSampleEstimator (the seed's two-sample solvers) is the one now; a windowed least-squares
+// estimator implements the same interface.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "v2vlp/localization/two_sample.hpp"
+#include "v2vlp/participants/frame_matcher.hpp"
+
+namespace v2vlp::participants {
+
+// The neighbour's vehicle centre relative to the ego's, code conventions (radians, CCW).
+struct RelativePoseEstimate {
+  double time_s = 0.0;
+  std::uint32_t ego_station_id = 0, neighbour_station_id = 0;
+  Eigen::Vector2d position_body = Eigen::Vector2d::Zero();  // ego body frame: x forward, y left [m]
+  double relative_yaw = 0.0;                                 // neighbour yaw - ego yaw, (-pi, pi]
+  std::optional<Eigen::Matrix2d> covariance;                 // of position_body [m^2], when known
+  std::string method;                                        // e.g. "rx_rotation"
+  int candidates = 0;                                        // after the physical filters
+  std::string status;                                        // "ok" or "ambiguous"
+};
+
+// The neighbour centre relative to the ego centre, from a LED -> photodiode vector:
+// led_minus_pd_world = LED position - photodiode position, world axes; the yaws are the vehicles'.
+RelativePoseEstimate centre_to_centre(const Eigen::Vector2d& led_minus_pd_world, const MountedEmitter& emitter,
+                                      double tx_yaw, const MountedDetector& detector, double rx_yaw);
+
+struct EstimatorStats {
+  std::uint64_t samples = 0;          // matched samples fed in
+  std::uint64_t unpaired = 0;         // no earlier sample made an informative pair with it
+  std::uint64_t moved = 0;            // partners skipped because the relative position changed
+  std::uint64_t solved = 0;           // pairs that gave a pose
+  std::uint64_t degenerate = 0;       // solver statuses other than ok
+  std::uint64_t no_solution = 0;
+  std::uint64_t invalid = 0;
+};
+
+class PoseEstimator {
+ public:
+  virtual ~PoseEstimator() = default;
+  // Poses that this sample completes (none, or one per solved pair / window).
+  virtual std::vector<RelativePoseEstimate> add(const MatchedSample& sample) = 0;
+  virtual EstimatorStats stats() const = 0;
+};
+
+struct TwoSampleEstimatorOptions {
+  // A pair's samples at most this far apart: the two-sample methods assume the relative position
+  // did not change, which odometry checks only to its own accuracy over this horizon.
+  double max_pair_dt_s = 1.0;
+  // The LED -> photodiode vector (from both vehicles' odometry and headings) may change at most
+  // this much between the two samples. 2 cm: the seed's rotation rig keeps the devices within
+  // ~1 cm; beyond that the "unchanged position" assumption costs more than the solver's error.
+  double max_relative_motion_m = 0.02;
+  // A pair is informative when an LED or photodiode boresight turned at least this much. The
+  // closed forms lose accuracy as 1/rotation; 3 deg keeps that loss below ~20x the compass noise.
+  double min_rotation_rad = 0.05235987755982988;  // 3 deg
+  // Solver options. The rotation threshold is lowered from the library's default: here one side
+  // always turned by >= min_rotation_rad, and the other side's small turn (a compass jitter, the
+  // end of a turn) is part of the model the both-rotation solver fits exactly, whereas the
+  // one-side closed forms would take it as zero (a 1 mrad turn ignored is ~1 cm at 10 m).
+  TwoSampleSolver::Options solver = default_solver_options();
+
+  static TwoSampleSolver::Options default_solver_options() {
+    TwoSampleSolver::Options o;
+    o.rotation_threshold_rad = 1e-9;
+    return o;
+  }
+};
+
+// For each new matched sample, pairs it with the earlier sample of the same (LED, photodiode) link
+// that has the largest boresight rotation among those within max_pair_dt_s whose relative position
+// is unchanged, solves with the localization library's two-sample solvers (method from the data),
+// and converts the preferred candidate to a centre-to-centre pose.
+class TwoSampleEstimator final : public PoseEstimator {
+ public:
+  // Throws std::invalid_argument on invalid options.
+  explicit TwoSampleEstimator(TwoSampleEstimatorOptions options = {});
+  std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
+  EstimatorStats stats() const override { return stats_; }
+
+ private:
+  TwoSampleEstimatorOptions options_;
+  EstimatorStats stats_;
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, std::deque<MatchedSample>> links_;  // (detector, tx, led)
+};
+
+}  // namespace v2vlp::participants

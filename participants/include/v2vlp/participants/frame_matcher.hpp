@@ -1,0 +1,196 @@
+#pragma once
+// Frame matching, free of DDS: beacons and photodiode samples in (plain structs with the wire's
+// units), matched samples out. For each photodiode sample the matcher takes the transmitting
+// neighbour's heading and odometry at the sample's time by interpolation between the bracketing
+// beacons, and this vehicle's own the same way. Samples that arrive before the beacon that closes
+// their bracket wait (bounded) until it comes.
+//
+// Every rejected input is dropped with a counted reason (see InputStats) and reported through a
+// rate-limited log; nothing here throws on data. Invalid options or an invalid ego configuration
+// throw std::invalid_argument at construction.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "v2vlp/localization/vehicle.hpp"
+
+namespace v2vlp::participants {
+
+// Beacon content with the wire's units (heading in degrees clockwise from north). Also what
+// BeaconPublisher publishes.
+struct BeaconData {
+  std::uint32_t station_id = 0;
+  double time_s = 0.0;
+  double heading_deg = 0.0;                 // [0, 360)
+  double heading_std_deg = 12.7;            // msg::HEADING_STD_UNAVAILABLE_DEG
+  double speed_mps = 163.83;                // msg::SPEED_UNAVAILABLE_MPS
+  double yaw_rate_deg_s = 327.67;           // msg::YAW_RATE_UNAVAILABLE_DEG_S
+  Eigen::Vector2d displacement_m = Eigen::Vector2d::Zero();  // forward, left; body frame of the previous beacon
+  double displacement_std_m = -1.0;         // < 0: no displacement available
+  double length_m = 102.3;                  // msg::VEHICLE_LENGTH_UNAVAILABLE_M
+  double width_m = 6.2;                     // msg::VEHICLE_WIDTH_UNAVAILABLE_M
+  std::vector<MountedEmitter> emitters;     // boresight_rad: yaw offset (CCW), converted at the wire
+
+  bool displacement_available() const { return displacement_std_m >= 0.0; }
+};
+
+// A beacon for `vehicle` (its id, size and emitters) with the given state.
+BeaconData make_beacon(const VehicleConfig& vehicle, double time_s, double heading_deg,
+                       const Eigen::Vector2d& displacement_m, double displacement_std_m);
+
+// One photodiode reading, as on the wire.
+struct PhotodiodeData {
+  std::uint32_t rx_station_id = 0;
+  std::uint32_t detector_id = 0;
+  std::uint32_t tx_station_id = 0;
+  std::uint32_t led_id = 0;
+  double time_s = 0.0;
+  double rss_w = 0.0;
+};
+
+// A photodiode sample with both vehicles' state at its time (code conventions: yaw in radians).
+struct MatchedSample {
+  double time_s = 0.0;
+  std::uint32_t rx_station_id = 0, detector_id = 0, tx_station_id = 0, led_id = 0;
+  double rss_w = 0.0;
+  double tx_yaw = 0.0, rx_yaw = 0.0;  // vehicle yaws at time_s
+  // Vehicle centres at time_s, integrated from the beacons' displacements: world axes (from the
+  // compass headings), origin arbitrary per station and odometry segment. Two samples' odometry
+  // compares only when their segments match; segment 0 means "no odometry at this time".
+  Eigen::Vector2d tx_odometry = Eigen::Vector2d::Zero(), rx_odometry = Eigen::Vector2d::Zero();
+  std::uint64_t tx_segment = 0, rx_segment = 0;
+  MountedEmitter emitter;    // from the neighbour's latest beacon
+  MountedDetector detector;  // from the ego configuration
+};
+
+enum class RejectReason : int {
+  non_finite,            // NaN or inf in a field
+  non_positive,          // power, Lambertian order or RSS <= 0
+  heading_out_of_range,  // heading outside [0, 360)
+  out_of_order,          // older than the previous input of the same station or link
+  duplicate,             // same time as the previous input of the same station or link
+  stale,                 // older than the beacon history kept for the station
+  gap,                   // no bracketing beacons within the configured gap / wait
+  unknown_neighbour,     // no beacon from the transmitting station (yet, or any more)
+  unknown_emitter,       // the neighbour's beacons do not list this LED
+  unknown_detector,      // the ego configuration has no such photodiode
+  wrong_receiver,        // a sample of another vehicle's photodiode
+  no_own_heading,        // no beacon of the ego vehicle itself to take its heading from
+  overflow,              // too many samples waiting for beacons
+  count_
+};
+inline constexpr std::size_t kRejectReasonCount = static_cast<std::size_t>(RejectReason::count_);
+const char* to_string(RejectReason reason);
+
+struct InputStats {
+  std::uint64_t beacons_received = 0;
+  std::uint64_t beacons_accepted = 0;
+  std::uint64_t samples_received = 0;
+  std::uint64_t samples_matched = 0;
+  std::array<std::uint64_t, kRejectReasonCount> rejected{};
+
+  std::uint64_t count(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
+  std::uint64_t rejected_total() const;
+};
+
+// Where log lines go (one line per call, no trailing newline).
+using LogSink = std::function<void(const std::string&)>;
+LogSink stderr_log_sink();
+
+// Logs a rejection the first time a (reason, station) occurs, then at most once per interval
+// with the number suppressed in between. Bounded memory: beyond max_keys new keys go unlogged
+// (they are still counted by the caller).
+class RejectLog {
+ public:
+  using Clock = std::function<double()>;  // seconds, monotonic
+  RejectLog(LogSink sink, double min_interval_s, Clock clock = {}, std::size_t max_keys = 4096);
+  void report(RejectReason reason, std::uint32_t station_id, const std::string& detail);
+
+ private:
+  struct Entry { double last_logged = 0.0; std::uint64_t suppressed = 0; };
+  LogSink sink_;
+  double min_interval_s_;
+  Clock clock_;
+  std::size_t max_keys_;
+  std::map<std::pair<int, std::uint32_t>, Entry> entries_;
+};
+
+struct FrameMatcherOptions {
+  // Two consecutive beacons of one station farther apart than this are not interpolated between:
+  // 0.5 s = 5 periods of a 10 Hz beacon, several lost beacons in a row. The odometry chain
+  // restarts after such a gap.
+  double max_beacon_gap_s = 0.5;
+  // Beacons kept per station; a sample older than the oldest is stale. A station whose newest
+  // beacon is older than this (relative to the newest beacon seen) is forgotten.
+  double history_s = 3.0;
+  // A sample newer than a station's newest beacon waits for the next one; it is dropped (gap)
+  // when a sample this much newer has arrived meanwhile. One beacon gap: the next beacon is late.
+  double max_wait_s = 0.5;
+  // Samples waiting at most (beyond: overflow). 100 Hz x 4 links x max_wait_s with margin.
+  std::size_t max_pending = 4096;
+  // Rejections of one (reason, station) are logged at most once per this interval.
+  double log_interval_s = 10.0;
+};
+
+class FrameMatcher {
+ public:
+  // Throws std::invalid_argument on invalid options or an invalid ego detector.
+  FrameMatcher(VehicleConfig ego, FrameMatcherOptions options = {}, LogSink log = stderr_log_sink(),
+               RejectLog::Clock clock = {});
+
+  // Both return the samples that became complete with this input (in arrival order).
+  std::vector<MatchedSample> add_beacon(const BeaconData& beacon);
+  std::vector<MatchedSample> add_sample(const PhotodiodeData& sample);
+
+  const InputStats& stats() const { return stats_; }
+  const VehicleConfig& ego() const { return ego_; }
+  const FrameMatcherOptions& options() const { return options_; }
+  // Stations (other than the ego) whose beacons are currently held.
+  std::vector<std::uint32_t> neighbours() const;
+  std::size_t pending() const { return pending_.size(); }
+
+ private:
+  struct BeaconRecord {
+    double time_s;
+    double yaw;
+    Eigen::Vector2d odometry;
+    std::uint64_t segment;  // 0: odometry unknown from here back to the previous beacon
+  };
+  struct Station {
+    std::deque<BeaconRecord> beacons;
+    std::vector<MountedEmitter> emitters;
+  };
+  struct StationState {  // one station's state interpolated at a sample time
+    double yaw;
+    Eigen::Vector2d odometry;
+    std::uint64_t segment;
+  };
+  enum class Lookup { ok, pending, rejected };
+
+  void reject(RejectReason reason, std::uint32_t station, const std::string& detail);
+  // Matches one sample against both stations' histories.
+  Lookup try_match(const PhotodiodeData& s, MatchedSample& out);
+  Lookup interpolate(std::uint32_t station_id, double t, StationState& out);
+  void drain_pending(std::vector<MatchedSample>& out);
+  void forget_old_stations(double newest_time);
+
+  VehicleConfig ego_;
+  FrameMatcherOptions options_;
+  RejectLog log_;
+  InputStats stats_;
+  std::map<std::uint32_t, Station> stations_;
+  std::map<std::uint32_t, double> last_beacon_time_;  // kept after a station is forgotten
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> last_sample_time_;  // (detector, tx, led)
+  std::deque<PhotodiodeData> pending_;
+  std::uint64_t next_segment_ = 1;
+  double newest_beacon_time_ = -1e300;
+};
+
+}  // namespace v2vlp::participants

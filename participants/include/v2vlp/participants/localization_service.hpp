@@ -1,0 +1,96 @@
+#pragma once
+// The localization service an in-vehicle application attaches to its own DomainParticipant:
+// subscribes to every station's beacons (the neighbours' and this vehicle's own, for its heading)
+// and to this vehicle's photodiode samples, matches them (FrameMatcher), feeds the estimator
+// (PoseEstimator; TwoSampleEstimator by default) and publishes "v2vlp/relative_pose".
+//
+//   auto* participant = DomainParticipantFactory::get_instance()->create_participant(...);  // the app's
+//   v2vlp::participants::load_profiles();                     // the v2vlp QoS profiles
+//   v2vlp::participants::LocalizationService service(*participant, my_vehicle_config);
+//   ...                                                       // runs on DDS's threads
+//
+// RAII: the constructor throws std::runtime_error naming the step that failed (and
+// std::invalid_argument on invalid options or configuration); the destructor deletes exactly
+// the entities the constructor created. Bad input never throws: it is counted (stats()).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "v2vlp/participants/estimator.hpp"
+#include "v2vlp/participants/frame_matcher.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/publishers.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class ContentFilteredTopic;
+class DataReader;
+class Subscriber;
+}  // namespace eprosima::fastdds::dds
+
+namespace v2vlp::participants {
+
+struct LocalizationServiceOptions {
+  FrameMatcherOptions matcher;
+  TwoSampleEstimatorOptions two_sample;
+  // The estimator behind the service; empty: a TwoSampleEstimator with `two_sample`.
+  std::function<std::unique_ptr<PoseEstimator>()> make_estimator;
+  std::string beacon_reader_profile = profile::beacon_reader;
+  std::string photodiode_reader_profile = profile::photodiode_reader;
+  std::string relative_pose_writer_profile = profile::relative_pose_writer;
+  // Subscribe to this vehicle's photodiode samples only, through a content filter
+  // ("rx_station_id = <ego>"), so that other vehicles' samples need not reach this reader.
+  bool filter_by_receiver = true;
+  LogSink log = stderr_log_sink();
+};
+
+struct ServiceStats {
+  InputStats input;
+  EstimatorStats estimator;
+  std::uint64_t poses_published = 0;
+  std::uint64_t publish_failures = 0;
+};
+
+class LocalizationService {
+ public:
+  LocalizationService(eprosima::fastdds::dds::DomainParticipant& participant, const VehicleConfig& ego,
+                      LocalizationServiceOptions options = {});
+  ~LocalizationService();
+  LocalizationService(const LocalizationService&) = delete;
+  LocalizationService& operator=(const LocalizationService&) = delete;
+
+  std::uint32_t station_id() const { return station_id_; }
+  // Writers this service's readers have matched (diagnostics; tests wait for them).
+  int matched_beacon_writers() const;
+  int matched_photodiode_writers() const;
+  // A consistent snapshot of the counters.
+  ServiceStats stats() const;
+
+ private:
+  class Listener;
+  void handle_beacon(const BeaconData& beacon);
+  void handle_sample(const PhotodiodeData& sample);
+  void publish(const std::vector<MatchedSample>& matched);
+  void release() noexcept;
+
+  std::uint32_t station_id_;
+  LogSink log_;
+  mutable std::mutex mutex_;  // the readers' listeners run on DDS threads
+  FrameMatcher matcher_;
+  std::unique_ptr<PoseEstimator> estimator_;
+  ServiceStats counters_;
+
+  std::shared_ptr<Topics> topics_;
+  eprosima::fastdds::dds::DomainParticipant& participant_;
+  std::unique_ptr<detail::WriterEndpoint> pose_writer_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
+  std::unique_ptr<Listener> beacon_listener_, sample_listener_;
+  eprosima::fastdds::dds::DataReader* beacon_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
+};
+
+}  // namespace v2vlp::participants

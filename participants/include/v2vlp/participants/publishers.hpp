@@ -1,0 +1,87 @@
+#pragma once
+// Writers an application attaches to its own DomainParticipant. RAII: each constructor creates a
+// Publisher and a DataWriter (QoS from the named XML profile) and throws std::runtime_error naming
+// the step that failed; the destructor deletes exactly those. Topics and types are shared through
+// Topics::attach. One publisher serves any number of stations (the topics are keyed by station):
+// an in-vehicle application publishes its own, the SUMO bridge every simulated vehicle's.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "v2vlp/participants/frame_matcher.hpp"
+#include "v2vlp/participants/profiles.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+class DataWriter;
+class Publisher;
+}  // namespace eprosima::fastdds::dds
+
+namespace v2vlp::participants {
+
+class Topics;
+
+namespace detail {
+// A Publisher + DataWriter on one of the v2vlp topics.
+class WriterEndpoint {
+ public:
+  enum class Kind { beacon, photodiode, relative_pose, ground_truth };
+  WriterEndpoint(eprosima::fastdds::dds::DomainParticipant& participant, Kind kind, const std::string& profile);
+  ~WriterEndpoint();
+  WriterEndpoint(const WriterEndpoint&) = delete;
+  WriterEndpoint& operator=(const WriterEndpoint&) = delete;
+  eprosima::fastdds::dds::DataWriter& writer() const { return *writer_; }
+  int matched_readers() const;
+
+ private:
+  std::shared_ptr<Topics> topics_;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+};
+}  // namespace detail
+
+// This vehicle's beacons (heading, displacement, LED parameters) on "v2vlp/beacon".
+class BeaconPublisher {
+ public:
+  explicit BeaconPublisher(eprosima::fastdds::dds::DomainParticipant& participant,
+                           const std::string& writer_profile = profile::beacon_writer);
+  // False when DDS refused the sample (logged by Fast DDS); never throws on data.
+  bool publish(const BeaconData& beacon);
+  int matched_readers() const { return endpoint_.matched_readers(); }
+
+ private:
+  detail::WriterEndpoint endpoint_;
+};
+
+// Photodiode readings (a sensor driver, a replay, or the simulator) on "v2vlp/photodiode".
+class PhotodiodePublisher {
+ public:
+  explicit PhotodiodePublisher(eprosima::fastdds::dds::DomainParticipant& participant,
+                               const std::string& writer_profile = profile::photodiode_writer);
+  bool publish(const PhotodiodeData& sample);
+  int matched_readers() const { return endpoint_.matched_readers(); }
+
+ private:
+  detail::WriterEndpoint endpoint_;
+};
+
+// Simulation only: true vehicle positions on "v2vlp/ground_truth".
+struct GroundTruthData {
+  std::uint32_t station_id = 0;
+  double time_s = 0.0;
+  double x_m = 0.0, y_m = 0.0;  // world ENU
+  double heading_deg = 0.0;     // clockwise from north
+};
+class GroundTruthPublisher {
+ public:
+  explicit GroundTruthPublisher(eprosima::fastdds::dds::DomainParticipant& participant,
+                                const std::string& writer_profile = profile::ground_truth_writer);
+  bool publish(const GroundTruthData& truth);
+  int matched_readers() const { return endpoint_.matched_readers(); }
+
+ private:
+  detail::WriterEndpoint endpoint_;
+};
+
+}  // namespace v2vlp::participants

@@ -1,0 +1,376 @@
+#include "v2vlp/participants/frame_matcher.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "v2vlp/localization/angles.hpp"
+
+namespace v2vlp::participants {
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+bool finite(const Eigen::Vector2d& v) { return v.allFinite(); }
+
+double steady_seconds() {
+  using namespace std::chrono;
+  return duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+std::string describe(const PhotodiodeData& s) {
+  std::ostringstream os;
+  os << "photodiode sample t=" << s.time_s << " s (rx " << s.rx_station_id << " detector " << s.detector_id
+     << ", tx " << s.tx_station_id << " led " << s.led_id << ")";
+  return os.str();
+}
+
+}  // namespace
+
+BeaconData make_beacon(const VehicleConfig& vehicle, double time_s, double heading_deg,
+                       const Eigen::Vector2d& displacement_m, double displacement_std_m) {
+  BeaconData b;
+  b.station_id = vehicle.station_id;
+  b.time_s = time_s;
+  b.heading_deg = heading_deg;
+  b.displacement_m = displacement_m;
+  b.displacement_std_m = displacement_std_m;
+  b.length_m = vehicle.length_m;
+  b.width_m = vehicle.width_m;
+  b.emitters = vehicle.emitters;
+  return b;
+}
+
+const char* to_string(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::non_finite: return "non_finite";
+    case RejectReason::non_positive: return "non_positive";
+    case RejectReason::heading_out_of_range: return "heading_out_of_range";
+    case RejectReason::out_of_order: return "out_of_order";
+    case RejectReason::duplicate: return "duplicate";
+    case RejectReason::stale: return "stale";
+    case RejectReason::gap: return "gap";
+    case RejectReason::unknown_neighbour: return "unknown_neighbour";
+    case RejectReason::unknown_emitter: return "unknown_emitter";
+    case RejectReason::unknown_detector: return "unknown_detector";
+    case RejectReason::wrong_receiver: return "wrong_receiver";
+    case RejectReason::no_own_heading: return "no_own_heading";
+    case RejectReason::overflow: return "overflow";
+    case RejectReason::count_: break;
+  }
+  return "unknown";
+}
+
+std::uint64_t InputStats::rejected_total() const {
+  std::uint64_t n = 0;
+  for (auto c : rejected) n += c;
+  return n;
+}
+
+LogSink stderr_log_sink() {
+  return [](const std::string& line) { std::cerr << line << '\n'; };
+}
+
+RejectLog::RejectLog(LogSink sink, double min_interval_s, Clock clock, std::size_t max_keys)
+    : sink_(std::move(sink)), min_interval_s_(min_interval_s), clock_(std::move(clock)), max_keys_(max_keys) {
+  if (!clock_) clock_ = steady_seconds;
+}
+
+void RejectLog::report(RejectReason reason, std::uint32_t station_id, const std::string& detail) {
+  if (!sink_) return;
+  const auto key = std::make_pair(static_cast<int>(reason), station_id);
+  const double now = clock_();
+  auto it = entries_.find(key);
+  if (it == entries_.end()) {
+    if (entries_.size() >= max_keys_) return;
+    entries_.emplace(key, Entry{now, 0});
+    sink_(std::string("v2vlp: rejected (") + to_string(reason) + ", station " + std::to_string(station_id) +
+          "): " + detail);
+    return;
+  }
+  Entry& e = it->second;
+  if (now - e.last_logged < min_interval_s_) {
+    ++e.suppressed;
+    return;
+  }
+  sink_(std::string("v2vlp: rejected (") + to_string(reason) + ", station " + std::to_string(station_id) +
+        "): " + detail + " [" + std::to_string(e.suppressed) + " more since the last report]");
+  e.last_logged = now;
+  e.suppressed = 0;
+}
+
+FrameMatcher::FrameMatcher(VehicleConfig ego, FrameMatcherOptions options, LogSink log, RejectLog::Clock clock)
+    : ego_(std::move(ego)), options_(options), log_(std::move(log), options.log_interval_s, std::move(clock)) {
+  auto positive = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw std::invalid_argument(std::string("FrameMatcherOptions.") + field + " must be finite and > 0");
+  };
+  positive(options_.max_beacon_gap_s, "max_beacon_gap_s");
+  positive(options_.history_s, "history_s");
+  positive(options_.max_wait_s, "max_wait_s");
+  if (!(std::isfinite(options_.log_interval_s) && options_.log_interval_s >= 0.0))
+    throw std::invalid_argument("FrameMatcherOptions.log_interval_s must be finite and >= 0");
+  if (options_.max_pending == 0) throw std::invalid_argument("FrameMatcherOptions.max_pending must be > 0");
+  for (const auto& d : ego_.detectors) {
+    try {
+      d.detector.validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("ego vehicle " + std::to_string(ego_.station_id) + " detector " +
+                                  std::to_string(d.detector_id) + ": " + e.what());
+    }
+    if (!d.mount.allFinite() || !std::isfinite(d.boresight_rad))
+      throw std::invalid_argument("ego vehicle " + std::to_string(ego_.station_id) + " detector " +
+                                  std::to_string(d.detector_id) + ": mount and boresight must be finite");
+  }
+}
+
+void FrameMatcher::reject(RejectReason reason, std::uint32_t station, const std::string& detail) {
+  ++stats_.rejected[static_cast<std::size_t>(reason)];
+  log_.report(reason, station, detail);
+}
+
+std::vector<std::uint32_t> FrameMatcher::neighbours() const {
+  std::vector<std::uint32_t> ids;
+  for (const auto& [id, st] : stations_)
+    if (id != ego_.station_id) ids.push_back(id);
+  return ids;
+}
+
+std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
+  ++stats_.beacons_received;
+  std::vector<MatchedSample> out;
+  const std::string what = "beacon t=" + std::to_string(b.time_s) + " s";
+  if (!finite(b.time_s) || !finite(b.heading_deg) || (b.displacement_available() && !finite(b.displacement_m)) ||
+      !finite(b.displacement_std_m)) {
+    reject(RejectReason::non_finite, b.station_id, what + ": time, heading or displacement is NaN/inf");
+    return out;
+  }
+  if (!(b.heading_deg >= 0.0 && b.heading_deg < 360.0)) {
+    reject(RejectReason::heading_out_of_range, b.station_id,
+           what + ": heading_deg " + std::to_string(b.heading_deg) + " outside [0, 360) (360.1: unavailable)");
+    return out;
+  }
+  auto last = last_beacon_time_.find(b.station_id);
+  if (last != last_beacon_time_.end() && b.time_s <= last->second) {
+    reject(b.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, b.station_id,
+           what + " not after the previous beacon at " + std::to_string(last->second) + " s");
+    return out;
+  }
+  last_beacon_time_[b.station_id] = b.time_s;
+  ++stats_.beacons_accepted;
+
+  Station& st = stations_[b.station_id];
+  // Emitters: drop the invalid ones (counted), keep the beacon and the valid ones.
+  std::vector<MountedEmitter> emitters;
+  emitters.reserve(b.emitters.size());
+  for (const auto& e : b.emitters) {
+    const std::string led = what + " led " + std::to_string(e.led_id);
+    if (!finite(e.emitter.power_w) || !finite(e.emitter.lambertian_order) || !finite(e.mount) ||
+        !finite(e.boresight_rad)) {
+      reject(RejectReason::non_finite, b.station_id, led + ": a NaN/inf parameter");
+    } else if (e.emitter.power_w <= 0.0 || e.emitter.lambertian_order <= 0.0) {
+      reject(RejectReason::non_positive, b.station_id, led + ": power_w and lambertian_order must be > 0");
+    } else {
+      emitters.push_back(e);
+    }
+  }
+  st.emitters = std::move(emitters);
+
+  const double yaw = heading_deg_to_yaw(b.heading_deg);
+  // After a gap the odometry chain restarts (the displacement spans lost beacons); the bracket
+  // across the gap stays, so that samples inside it are rejected as "gap", not "stale".
+  if (st.beacons.empty() || b.time_s - st.beacons.back().time_s > options_.max_beacon_gap_s) {
+    st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), next_segment_++});
+  } else {
+    BeaconRecord& prev = st.beacons.back();
+    if (b.displacement_available()) {
+      // The interval before the previous beacon had no odometry: a new chain starts at it, since
+      // this displacement is relative to it.
+      if (prev.segment == 0) prev = {prev.time_s, prev.yaw, Eigen::Vector2d::Zero(), next_segment_++};
+      const Pose2 prev_pose{prev.odometry, prev.yaw};
+      st.beacons.push_back({b.time_s, yaw, prev_pose.to_world(b.displacement_m), prev.segment});
+    } else {
+      st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0});
+    }
+  }
+  while (st.beacons.size() > 2 && st.beacons[1].time_s < b.time_s - options_.history_s) st.beacons.pop_front();
+
+  if (b.time_s > newest_beacon_time_) {
+    newest_beacon_time_ = b.time_s;
+    forget_old_stations(b.time_s);
+  }
+  drain_pending(out);
+  return out;
+}
+
+void FrameMatcher::forget_old_stations(double newest_time) {
+  for (auto it = stations_.begin(); it != stations_.end();) {
+    if (it->second.beacons.back().time_s < newest_time - options_.history_s)
+      it = stations_.erase(it);
+    else
+      ++it;
+  }
+}
+
+std::vector<MatchedSample> FrameMatcher::add_sample(const PhotodiodeData& s) {
+  ++stats_.samples_received;
+  std::vector<MatchedSample> out;
+  if (!finite(s.time_s) || !finite(s.rss_w)) {
+    reject(RejectReason::non_finite, s.tx_station_id, describe(s) + ": time or rss_w is NaN/inf");
+    return out;
+  }
+  if (s.rss_w <= 0.0) {
+    reject(RejectReason::non_positive, s.tx_station_id, describe(s) + ": rss_w must be > 0");
+    return out;
+  }
+  if (s.rx_station_id != ego_.station_id) {
+    reject(RejectReason::wrong_receiver, s.rx_station_id,
+           describe(s) + ": this is vehicle " + std::to_string(ego_.station_id));
+    return out;
+  }
+  if (!ego_.find_detector(s.detector_id)) {
+    reject(RejectReason::unknown_detector, s.tx_station_id, describe(s) + ": no such detector in the ego configuration");
+    return out;
+  }
+  const auto link = std::make_tuple(s.detector_id, s.tx_station_id, s.led_id);
+  auto last = last_sample_time_.find(link);
+  if (last != last_sample_time_.end() && s.time_s <= last->second) {
+    reject(s.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, s.tx_station_id,
+           describe(s) + " not after the link's previous sample at " + std::to_string(last->second) + " s");
+    return out;
+  }
+  last_sample_time_[link] = s.time_s;
+
+  // Samples that waited too long for their closing beacon are dropped first.
+  while (!pending_.empty() && pending_.front().time_s < s.time_s - options_.max_wait_s) {
+    const PhotodiodeData& p = pending_.front();
+    reject(RejectReason::gap, p.tx_station_id, describe(p) + ": no beacon closed its bracket within max_wait_s");
+    pending_.pop_front();
+  }
+  MatchedSample m;
+  switch (try_match(s, m)) {
+    case Lookup::ok:
+      ++stats_.samples_matched;
+      out.push_back(std::move(m));
+      break;
+    case Lookup::pending:
+      if (pending_.size() >= options_.max_pending) {
+        reject(RejectReason::overflow, s.tx_station_id, describe(s) + ": too many samples waiting for beacons");
+      } else {
+        pending_.push_back(s);
+      }
+      break;
+    case Lookup::rejected:
+      break;
+  }
+  return out;
+}
+
+void FrameMatcher::drain_pending(std::vector<MatchedSample>& out) {
+  std::deque<PhotodiodeData> still;
+  for (const auto& p : pending_) {
+    MatchedSample m;
+    switch (try_match(p, m)) {
+      case Lookup::ok:
+        ++stats_.samples_matched;
+        out.push_back(std::move(m));
+        break;
+      case Lookup::pending: still.push_back(p); break;
+      case Lookup::rejected: break;
+    }
+  }
+  pending_.swap(still);
+}
+
+FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double t, StationState& out) {
+  auto it = stations_.find(station_id);
+  if (it == stations_.end() || it->second.beacons.empty()) return Lookup::rejected;  // caller names the reason
+  const auto& beacons = it->second.beacons;
+  if (t > beacons.back().time_s) return Lookup::pending;
+  if (t < beacons.front().time_s) return Lookup::rejected;
+  // First beacon at or after t.
+  std::size_t k = 0;
+  while (beacons[k].time_s < t) ++k;
+  if (beacons[k].time_s == t) {
+    out = {beacons[k].yaw, beacons[k].odometry, beacons[k].segment};
+    return Lookup::ok;
+  }
+  const BeaconRecord& a = beacons[k - 1];
+  const BeaconRecord& b = beacons[k];
+  if (b.time_s - a.time_s > options_.max_beacon_gap_s) return Lookup::rejected;
+  const double f = (t - a.time_s) / (b.time_s - a.time_s);
+  out.yaw = wrap_pi(a.yaw + f * angle_diff(a.yaw, b.yaw));  // circular: 359 deg -> 1 deg turns 2 deg
+  // b.segment == 0: no displacement over (a, b]; a.segment != b.segment: a chain restarted at b.
+  if (b.segment != 0 && a.segment == b.segment) {
+    out.odometry = a.odometry + f * (b.odometry - a.odometry);
+    out.segment = b.segment;
+  } else {
+    out.odometry = Eigen::Vector2d::Zero();
+    out.segment = 0;
+  }
+  return Lookup::ok;
+}
+
+FrameMatcher::Lookup FrameMatcher::try_match(const PhotodiodeData& s, MatchedSample& m) {
+  auto tx = stations_.find(s.tx_station_id);
+  if (s.tx_station_id == ego_.station_id) {
+    reject(RejectReason::unknown_neighbour, s.tx_station_id, describe(s) + ": the ego vehicle's own light");
+    return Lookup::rejected;
+  }
+  if (tx == stations_.end()) {
+    reject(RejectReason::unknown_neighbour, s.tx_station_id, describe(s) + ": no beacon from this station");
+    return Lookup::rejected;
+  }
+  auto rx = stations_.find(ego_.station_id);
+  if (rx == stations_.end()) {
+    reject(RejectReason::no_own_heading, s.tx_station_id,
+           describe(s) + ": no beacon of the ego vehicle " + std::to_string(ego_.station_id));
+    return Lookup::rejected;
+  }
+  // Stale and gap first (definitive), waiting only when nothing rules the sample out.
+  StationState txs{}, rxs{};
+  bool wait = false;
+  for (auto [station, state] : {std::make_pair(tx, &txs), std::make_pair(rx, &rxs)}) {
+    const auto& beacons = station->second.beacons;
+    if (s.time_s < beacons.front().time_s) {
+      reject(RejectReason::stale, s.tx_station_id,
+             describe(s) + ": older than station " + std::to_string(station->first) + "'s beacon history");
+      return Lookup::rejected;
+    }
+    const Lookup r = interpolate(station->first, s.time_s, *state);
+    if (r == Lookup::rejected) {
+      reject(RejectReason::gap, s.tx_station_id,
+             describe(s) + ": station " + std::to_string(station->first) + "'s bracketing beacons are too far apart");
+      return Lookup::rejected;
+    }
+    if (r == Lookup::pending) wait = true;
+  }
+  if (wait) return Lookup::pending;
+
+  const MountedEmitter* emitter = nullptr;
+  for (const auto& e : tx->second.emitters)
+    if (e.led_id == s.led_id) emitter = &e;
+  if (!emitter) {
+    reject(RejectReason::unknown_emitter, s.tx_station_id, describe(s) + ": the station's beacon lists no such LED");
+    return Lookup::rejected;
+  }
+  m.time_s = s.time_s;
+  m.rx_station_id = s.rx_station_id;
+  m.detector_id = s.detector_id;
+  m.tx_station_id = s.tx_station_id;
+  m.led_id = s.led_id;
+  m.rss_w = s.rss_w;
+  m.tx_yaw = txs.yaw;
+  m.rx_yaw = rxs.yaw;
+  m.tx_odometry = txs.odometry;
+  m.rx_odometry = rxs.odometry;
+  m.tx_segment = txs.segment;
+  m.rx_segment = rxs.segment;
+  m.emitter = *emitter;
+  m.detector = *ego_.find_detector(s.detector_id);
+  return Lookup::ok;
+}
+
+}  // namespace v2vlp::participants

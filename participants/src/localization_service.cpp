@@ -1,0 +1,176 @@
+#include "v2vlp/participants/localization_service.hpp"
+
+#include <atomic>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <stdexcept>
+
+#include "v2vlp/participants/topics.hpp"
+#include "v2vlp/participants/wire.hpp"
+
+namespace v2vlp::participants {
+
+namespace dds = eprosima::fastdds::dds;
+
+class LocalizationService::Listener : public dds::DataReaderListener {
+ public:
+  enum class Kind { beacon, sample };
+  Listener(LocalizationService& owner, Kind kind) : owner_(owner), kind_(kind) {}
+  void on_data_available(dds::DataReader* reader) override {
+    dds::SampleInfo info;
+    if (kind_ == Kind::beacon) {
+      msg::Beacon m;
+      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data) owner_.handle_beacon(from_msg(m));
+    } else {
+      msg::PhotodiodeSample m;
+      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
+        if (info.valid_data) owner_.handle_sample(from_msg(m));
+    }
+  }
+  void on_requested_incompatible_qos(dds::DataReader* reader, const dds::RequestedIncompatibleQosStatus& s) override {
+    // Once per reader: a writer whose QoS does not match delivers nothing, which is worth a line.
+    if (!warned_.exchange(true) && owner_.log_)
+      owner_.log_("v2vlp: localization service " + std::to_string(owner_.station_id_) + ": reader of " +
+                  reader->get_topicdescription()->get_name() + " is incompatible with a writer's QoS (policy id " +
+                  std::to_string(s.last_policy_id) + "); that writer's samples are not received");
+  }
+
+ private:
+  LocalizationService& owner_;
+  Kind kind_;
+  std::atomic<bool> warned_{false};
+};
+
+namespace {
+std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& options) {
+  if (options.make_estimator) {
+    auto e = options.make_estimator();
+    if (!e) throw std::invalid_argument("LocalizationServiceOptions.make_estimator returned no estimator");
+    return e;
+  }
+  return std::make_unique<TwoSampleEstimator>(options.two_sample);
+}
+
+dds::DataReaderQos reader_qos(dds::Subscriber& subscriber, const std::string& profile, const std::string& what) {
+  dds::DataReaderQos qos;
+  if (subscriber.get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+    throw std::runtime_error(what + ": no such data_reader profile loaded (load the v2vlp QoS profiles first)");
+  return qos;
+}
+
+std::atomic<unsigned> filter_counter{0};
+}  // namespace
+
+LocalizationService::LocalizationService(dds::DomainParticipant& participant, const VehicleConfig& ego,
+                                         LocalizationServiceOptions options)
+    : station_id_(ego.station_id),
+      log_(options.log),
+      matcher_(ego, options.matcher, options.log),
+      estimator_(make_estimator(options)),
+      topics_(Topics::attach(participant)),
+      participant_(participant) {
+  try {
+    pose_writer_ = std::make_unique<detail::WriterEndpoint>(participant, detail::WriterEndpoint::Kind::relative_pose,
+                                                            options.relative_pose_writer_profile);
+    subscriber_ = participant.create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+    if (!subscriber_) throw std::runtime_error("create subscriber for the localization service");
+
+    beacon_listener_ = std::make_unique<Listener>(*this, Listener::Kind::beacon);
+    sample_listener_ = std::make_unique<Listener>(*this, Listener::Kind::sample);
+
+    dds::TopicDescription* sample_topic = &topics_->photodiode();
+    if (options.filter_by_receiver) {
+      // Unique per service: two services on one participant each need their own filter.
+      const std::string name = std::string(kPhotodiodeTopic) + "/rx" + std::to_string(station_id_) + "#" +
+                               std::to_string(filter_counter.fetch_add(1));
+      filtered_ = participant.create_contentfilteredtopic(name, &topics_->photodiode(), "rx_station_id = %0",
+                                                          {std::to_string(station_id_)});
+      if (!filtered_) throw std::runtime_error("create content filtered topic " + name);
+      sample_topic = filtered_;
+    }
+    const std::string what_sample =
+        std::string("create data reader ") + kPhotodiodeTopic + " (profile " + options.photodiode_reader_profile + ")";
+    const std::string what_beacon =
+        std::string("create data reader ") + kBeaconTopic + " (profile " + options.beacon_reader_profile + ")";
+    const auto sample_qos = reader_qos(*subscriber_, options.photodiode_reader_profile, what_sample);
+    const auto beacon_qos = reader_qos(*subscriber_, options.beacon_reader_profile, what_beacon);
+    // Beacons first: samples are matched against them.
+    beacon_reader_ = subscriber_->create_datareader(&topics_->beacon(), beacon_qos, beacon_listener_.get());
+    if (!beacon_reader_) throw std::runtime_error(what_beacon);
+    sample_reader_ = subscriber_->create_datareader(sample_topic, sample_qos, sample_listener_.get());
+    if (!sample_reader_) throw std::runtime_error(what_sample);
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+void LocalizationService::release() noexcept {
+  // Listeners off first, so that no callback starts on a half-destroyed service.
+  for (auto** reader : {&sample_reader_, &beacon_reader_}) {
+    if (*reader) {
+      (*reader)->set_listener(nullptr);
+      subscriber_->delete_datareader(*reader);
+      *reader = nullptr;
+    }
+  }
+  if (filtered_) participant_.delete_contentfilteredtopic(filtered_);
+  filtered_ = nullptr;
+  if (subscriber_) participant_.delete_subscriber(subscriber_);
+  subscriber_ = nullptr;
+  pose_writer_.reset();
+}
+
+LocalizationService::~LocalizationService() { release(); }
+
+namespace {
+int matched_writers(dds::DataReader* reader) {
+  dds::SubscriptionMatchedStatus status;
+  reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+}  // namespace
+
+int LocalizationService::matched_beacon_writers() const { return matched_writers(beacon_reader_); }
+int LocalizationService::matched_photodiode_writers() const { return matched_writers(sample_reader_); }
+
+ServiceStats LocalizationService::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  ServiceStats s = counters_;
+  s.input = matcher_.stats();
+  s.estimator = estimator_->stats();
+  return s;
+}
+
+void LocalizationService::handle_beacon(const BeaconData& beacon) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  publish(matcher_.add_beacon(beacon));
+}
+
+void LocalizationService::handle_sample(const PhotodiodeData& sample) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  publish(matcher_.add_sample(sample));
+}
+
+void LocalizationService::publish(const std::vector<MatchedSample>& matched) {
+  // Called with mutex_ held; writing to another topic does not call back into this service.
+  for (const auto& m : matched) {
+    for (const auto& pose : estimator_->add(m)) {
+      msg::RelativePose out = to_msg(pose);
+      if (pose_writer_->writer().write(&out))
+        ++counters_.poses_published;
+      else
+        ++counters_.publish_failures;
+    }
+  }
+}
+
+}  // namespace v2vlp::participants

@@ -1,0 +1,85 @@
+#include "v2vlp/participants/publishers.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <stdexcept>
+
+#include "v2vlp/participants/topics.hpp"
+#include "v2vlp/participants/wire.hpp"
+
+namespace v2vlp::participants {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace detail {
+
+WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, const std::string& profile)
+    : topics_(Topics::attach(participant)) {
+  dds::Topic* topic = nullptr;
+  switch (kind) {
+    case Kind::beacon: topic = &topics_->beacon(); break;
+    case Kind::photodiode: topic = &topics_->photodiode(); break;
+    case Kind::relative_pose: topic = &topics_->relative_pose(); break;
+    case Kind::ground_truth: topic = &topics_->ground_truth(); break;
+  }
+  const std::string what = "create data writer " + topic->get_name() + " (profile " + profile + ")";
+  publisher_ = participant.create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  if (!publisher_) throw std::runtime_error("create publisher for " + topic->get_name());
+  dds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    participant.delete_publisher(publisher_);
+    throw std::runtime_error(what + ": no such data_writer profile loaded (load the v2vlp QoS profiles first)");
+  }
+  writer_ = publisher_->create_datawriter(topic, qos);
+  if (!writer_) {
+    participant.delete_publisher(publisher_);
+    throw std::runtime_error(what);
+  }
+}
+
+WriterEndpoint::~WriterEndpoint() {
+  publisher_->delete_datawriter(writer_);
+  topics_->participant().delete_publisher(publisher_);
+}
+
+int WriterEndpoint::matched_readers() const {
+  dds::PublicationMatchedStatus status;
+  writer_->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+}  // namespace detail
+
+BeaconPublisher::BeaconPublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
+    : endpoint_(participant, detail::WriterEndpoint::Kind::beacon, writer_profile) {}
+
+bool BeaconPublisher::publish(const BeaconData& beacon) {
+  msg::Beacon m = to_msg(beacon);
+  return endpoint_.writer().write(&m);
+}
+
+PhotodiodePublisher::PhotodiodePublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
+    : endpoint_(participant, detail::WriterEndpoint::Kind::photodiode, writer_profile) {}
+
+bool PhotodiodePublisher::publish(const PhotodiodeData& sample) {
+  msg::PhotodiodeSample m = to_msg(sample);
+  return endpoint_.writer().write(&m);
+}
+
+GroundTruthPublisher::GroundTruthPublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
+    : endpoint_(participant, detail::WriterEndpoint::Kind::ground_truth, writer_profile) {}
+
+bool GroundTruthPublisher::publish(const GroundTruthData& t) {
+  msg::GroundTruth m;
+  m.station_id(t.station_id);
+  m.time_s(t.time_s);
+  m.x_m(t.x_m);
+  m.y_m(t.y_m);
+  m.heading_deg(t.heading_deg);
+  return endpoint_.writer().write(&m);
+}
+
+}  // namespace v2vlp::participants

@@ -1,0 +1,13 @@
+# Unit tests of v2vlp::participants: frame matching and estimators in-process without DDS;
+# the RAII services against a real Fast DDS participant in-process (multi-process: tests/dds/).
+add_executable(v2vlp_participants_tests
+  frame_matcher_test.cpp
+  estimator_test.cpp
+  replay_log_test.cpp
+  service_test.cpp
+)
+target_link_libraries(v2vlp_participants_tests PRIVATE v2vlp::participants GTest::gtest_main v2vlp::warnings)
+target_compile_definitions(v2vlp_participants_tests PRIVATE
+  V2VLP_TEST_PROFILES="${PROJECT_BINARY_DIR}/qos/v2vlp_profiles.xml"
+  V2VLP_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}")
+gtest_discover_tests(v2vlp_participants_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

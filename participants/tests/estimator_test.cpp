@@ -1,0 +1,168 @@
+#include "v2vlp/participants/estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "rotation_scenario.hpp"
+#include "v2vlp/localization/angles.hpp"
+
+namespace {
+
+using namespace v2vlp;
+using namespace v2vlp::participants;
+
+// Noiseless readings and headings that are exact at every beacon (turns start and end on beacon
+// times, constant rates in between, so linear interpolation is exact too): the two-sample closed
+// forms and TOMS 748 give ~1e-9 m; 1e-6 m leaves room for ill-conditioned draws and is still far
+// below anything a real sensor resolves.
+constexpr double kPoseTolerance = 1e-6;
+constexpr double kYawTolerance = 1e-9;
+// centre_to_centre is two rotations and three additions of metre-sized vectors.
+constexpr double kConversionTolerance = 1e-12;
+
+struct RunResult {
+  std::vector<RelativePoseEstimate> poses;
+  std::map<std::uint32_t, EstimatorStats> stats;  // per ego
+  std::map<std::uint32_t, InputStats> input;
+};
+
+// Feeds a scenario's beacons and samples, in time order, to one matcher + estimator per vehicle.
+RunResult run(const test::Scenario& s, TwoSampleEstimatorOptions options = {}) {
+  std::map<std::uint32_t, std::pair<FrameMatcher, TwoSampleEstimator>> per_vehicle;
+  for (const auto& v : s.vehicles)
+    per_vehicle.emplace(std::piecewise_construct, std::forward_as_tuple(v.config.station_id),
+                        std::forward_as_tuple(FrameMatcher(v.config, {}, {}), TwoSampleEstimator(options)));
+  RunResult r;
+  auto feed = [&](std::uint32_t ego, const std::vector<MatchedSample>& matched) {
+    for (const auto& m : matched)
+      for (auto& p : per_vehicle.at(ego).second.add(m)) r.poses.push_back(p);
+  };
+  const auto beacons = s.beacons();
+  const auto samples = s.samples();
+  std::size_t b = 0;
+  for (const auto& sample : samples) {
+    while (b < beacons.size() && beacons[b].time_s <= sample.time_s) {
+      for (auto& [id, pv] : per_vehicle) feed(id, pv.first.add_beacon(beacons[b]));
+      ++b;
+    }
+    feed(sample.rx_station_id, per_vehicle.at(sample.rx_station_id).first.add_sample(sample));
+  }
+  for (auto& [id, pv] : per_vehicle) {
+    r.stats[id] = pv.second.stats();
+    r.input[id] = pv.first.stats();
+  }
+  return r;
+}
+
+TEST(CentreToCentre, RecoversTheNeighbourCentreInTheEgoBodyFrameFromAnyMountsAndHeadings) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(-30.0, 30.0), yaw(-kPi, kPi), mount(-2.5, 2.5);
+  for (int i = 0; i < 5000; ++i) {
+    const Pose2 rx{{pos(rng), pos(rng)}, yaw(rng)}, tx{{pos(rng), pos(rng)}, yaw(rng)};
+    MountedEmitter e;
+    e.mount = {mount(rng), mount(rng)};
+    MountedDetector d;
+    d.mount = {mount(rng), mount(rng)};
+    const Eigen::Vector2d led_minus_pd = tx.to_world(e.mount) - rx.to_world(d.mount);
+    const RelativePoseEstimate p = centre_to_centre(led_minus_pd, e, tx.yaw, d, rx.yaw);
+    EXPECT_NEAR((p.position_body - rx.to_body(tx.position)).norm(), 0.0, kConversionTolerance);
+    EXPECT_NEAR(angle_diff(p.relative_yaw, tx.yaw - rx.yaw), 0.0, kConversionTolerance);
+  }
+}
+
+TEST(TwoSampleEstimator, LocalizesBothVehiclesOfTheRotationExperimentFromTheForwardModel) {
+  const test::Scenario s = test::facing_pair();
+  const RunResult r = run(s);
+  std::map<std::pair<std::uint32_t, std::string>, int> by_ego_method;
+  int ambiguous = 0;
+  for (const auto& p : r.poses) {
+    ++by_ego_method[std::make_pair(p.ego_station_id, p.method)];
+    if (p.status != "ok") {
+      ++ambiguous;
+      continue;
+    }
+    const auto truth = s.truth(p.ego_station_id, p.neighbour_station_id, p.time_s);
+    EXPECT_NEAR((p.position_body - truth.position_body).norm(), 0.0, kPoseTolerance)
+        << "ego " << p.ego_station_id << " t=" << p.time_s << " " << p.method;
+    EXPECT_NEAR(angle_diff(p.relative_yaw, truth.relative_yaw), 0.0, kYawTolerance);
+  }
+  // Vehicle 1 sees its own photodiode turn (rx) and vehicle 2's light turn (tx), and vice versa.
+  for (std::uint32_t ego : {1u, 2u}) {
+    EXPECT_GT((by_ego_method[std::make_pair(ego, std::string("rx_rotation"))]), 50) << ego;
+    EXPECT_GT((by_ego_method[std::make_pair(ego, std::string("tx_rotation"))]), 50) << ego;
+    EXPECT_EQ(r.input.at(ego).rejected_total(), r.input.at(ego).count(RejectReason::unknown_neighbour) +
+                                                    r.input.at(ego).count(RejectReason::no_own_heading))
+        << ego;
+  }
+  EXPECT_LT(ambiguous, static_cast<int>(r.poses.size()) / 4);
+}
+
+TEST(TwoSampleEstimator, MatchesTheTruthOverRandomGeometriesAndTurns) {
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> gap(3.0, 15.0), lateral(-0.25, 0.25), heading(-10.0, 10.0),
+      rate(6.0, 20.0), sign(-1.0, 1.0);
+  int checked = 0;
+  for (int draw = 0; draw < 150; ++draw) {
+    test::Scenario s = test::facing_pair();
+    const double g = gap(rng);
+    s.vehicles[1].pivot_world = {lateral(rng) * g, g};
+    // Around north for A (the wrap), around south for B.
+    s.vehicles[0].yaw0 = heading_deg_to_yaw(wrap_360(heading(rng)));
+    s.vehicles[1].yaw0 = heading_deg_to_yaw(180.0 + heading(rng));
+    const double ra = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
+    const double rb = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
+    // 0.7 s at 6..20 deg/s: 4.2..14 deg, above min_rotation_rad, and the neighbour stays in the 60 deg FoV.
+    s.vehicles[0].turns = {{0.3, 1.0, ra}};
+    s.vehicles[1].turns = {{1.5, 2.2, rb}};
+    s.duration_s = 2.6;
+    const RunResult r = run(s);
+    int ok = 0;
+    for (const auto& p : r.poses) {
+      if (p.status != "ok") continue;
+      ++ok;
+      const auto truth = s.truth(p.ego_station_id, p.neighbour_station_id, p.time_s);
+      ASSERT_NEAR((p.position_body - truth.position_body).norm(), 0.0, kPoseTolerance)
+          << "draw " << draw << " ego " << p.ego_station_id << " t=" << p.time_s << " " << p.method;
+    }
+    EXPECT_GT(ok, 0) << "draw " << draw;
+    checked += ok;
+  }
+  EXPECT_GT(checked, 150 * 20);
+}
+
+TEST(TwoSampleEstimator, MakesNoPairWhenTheRotationMovesTheSensors) {
+  test::Scenario s = test::facing_pair();
+  s.vehicles[0].pivot_body = Eigen::Vector2d::Zero();  // turns about its centre: the front swings
+  s.vehicles[1].turns.clear();
+  s.vehicles[0].turns = {{0.5, 2.5, deg_to_rad(10.0)}};
+  s.duration_s = 3.0;
+  const RunResult r = run(s);
+  EXPECT_TRUE(r.poses.empty());
+  EXPECT_GT(r.stats.at(1).moved, 0u);
+  EXPECT_GT(r.stats.at(2).moved, 0u);
+}
+
+TEST(TwoSampleEstimator, MakesNoPairWithoutRotation) {
+  test::Scenario s = test::facing_pair();
+  for (auto& v : s.vehicles) v.turns.clear();
+  s.duration_s = 2.0;
+  const RunResult r = run(s);
+  EXPECT_TRUE(r.poses.empty());
+  EXPECT_GT(r.stats.at(1).unpaired, 0u);
+  EXPECT_EQ(r.stats.at(1).solved, 0u);
+}
+
+TEST(TwoSampleEstimator, InvalidOptionsThrowNamingTheField) {
+  TwoSampleEstimatorOptions o;
+  o.min_rotation_rad = -1.0;
+  try {
+    TwoSampleEstimator e(o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("min_rotation_rad"), std::string::npos);
+  }
+}
+
+}  // namespace

@@ -1,0 +1,291 @@
+#include "v2vlp/participants/frame_matcher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "rotation_scenario.hpp"
+#include "v2vlp/localization/angles.hpp"
+
+namespace {
+
+using namespace v2vlp;
+using namespace v2vlp::participants;
+
+// Interpolated yaws are a few double operations on values of order pi: 1e-12 rad is ~1000 ulp.
+constexpr double kYawTolerance = 1e-12;
+// Odometry sums a handful of metre-sized displacements.
+constexpr double kOdometryTolerance = 1e-12;
+
+constexpr std::uint32_t kEgo = 1, kNeighbour = 2;
+
+BeaconData beacon(std::uint32_t station, double t, double heading_deg, Eigen::Vector2d disp = Eigen::Vector2d::Zero(),
+                  double disp_std = 0.0) {
+  return make_beacon(test::front_sensor_vehicle(station), t, heading_deg, disp, disp_std);
+}
+
+PhotodiodeData sample(double t, double rss = 1e-6, std::uint32_t tx = kNeighbour, std::uint32_t led = 0,
+                      std::uint32_t rx = kEgo, std::uint32_t detector = 0) {
+  return {rx, detector, tx, led, t, rss};
+}
+
+// A matcher that collects its log lines.
+struct Fixture {
+  std::vector<std::string> log;
+  FrameMatcher matcher{test::front_sensor_vehicle(kEgo), FrameMatcherOptions{},
+                       [this](const std::string& line) { log.push_back(line); }};
+};
+
+TEST(FrameMatcher, InterpolatesTheNeighboursHeadingAcrossNorthTheShortWayRound) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 90.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 90.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 359.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 1.0));
+  for (const auto& [t, heading] : {std::pair{0.025, 359.5}, std::pair{0.05, 0.0}, std::pair{0.075, 0.5}}) {
+    const auto m = f.matcher.add_sample(sample(t));
+    ASSERT_EQ(m.size(), 1u) << t;
+    EXPECT_NEAR(angle_diff(m[0].tx_yaw, heading_deg_to_yaw(heading)), 0.0, kYawTolerance) << t;
+    EXPECT_NEAR(angle_diff(m[0].rx_yaw, heading_deg_to_yaw(90.0)), 0.0, kYawTolerance) << t;
+  }
+  EXPECT_EQ(f.matcher.stats().rejected_total(), 0u);
+}
+
+TEST(FrameMatcher, InterpolatesTheEgoHeadingAcrossNorthTheSameWay) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 180.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 180.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 2.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 358.0));
+  const auto m = f.matcher.add_sample(sample(0.075));
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NEAR(angle_diff(m[0].rx_yaw, heading_deg_to_yaw(359.0)), 0.0, kYawTolerance);
+}
+
+TEST(FrameMatcher, ASampleNewerThanTheBeaconsWaitsForTheBeaconsThatBracketIt) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 20.0));
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.04)).empty());
+  EXPECT_EQ(f.matcher.pending(), 1u);
+  EXPECT_TRUE(f.matcher.add_beacon(beacon(kNeighbour, 0.1, 30.0)).empty());  // the ego's bracket is still open
+  const auto m = f.matcher.add_beacon(beacon(kEgo, 0.1, 10.0));
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_NEAR(angle_diff(m[0].tx_yaw, heading_deg_to_yaw(24.0)), 0.0, kYawTolerance);
+  EXPECT_EQ(f.matcher.pending(), 0u);
+  EXPECT_EQ(f.matcher.stats().samples_matched, 1u);
+}
+
+TEST(FrameMatcher, RejectsASampleWhoseBeaconBracketIsWiderThanTheGap) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 20.0));
+  f.matcher.add_beacon(beacon(kEgo, 1.0, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 1.0, 20.0));  // 1 s > max_beacon_gap_s = 0.5 s
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.5)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::gap), 1u);
+  // A sample that waited for the late beacon is rejected the same way once it arrives.
+  f.matcher.add_beacon(beacon(kNeighbour, 1.1, 20.0));
+  EXPECT_TRUE(f.matcher.add_sample(sample(1.05)).empty());
+  EXPECT_TRUE(f.matcher.add_beacon(beacon(kEgo, 2.0, 10.0)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::gap), 2u);
+}
+
+TEST(FrameMatcher, DropsASampleThatWaitedLongerThanMaxWait) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 20.0));
+  f.matcher.add_sample(sample(0.05));
+  f.matcher.add_sample(sample(0.05 + f.matcher.options().max_wait_s + 0.01));
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::gap), 1u);
+  EXPECT_EQ(f.matcher.pending(), 1u);
+}
+
+TEST(FrameMatcher, RejectsSamplesOlderThanTheHistoryAsStale) {
+  Fixture f;
+  for (int k = 0; k <= 50; ++k) {  // 5 s of beacons, history 3 s
+    f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 10.0));
+    f.matcher.add_beacon(beacon(kNeighbour, 0.1 * k, 20.0));
+  }
+  EXPECT_TRUE(f.matcher.add_sample(sample(1.0)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::stale), 1u);
+  EXPECT_EQ(f.matcher.add_sample(sample(4.95)).size(), 1u);
+}
+
+TEST(FrameMatcher, RejectsOutOfOrderAndDuplicateSamplesPerLink) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 20.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 20.0));
+  EXPECT_EQ(f.matcher.add_sample(sample(0.06)).size(), 1u);
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.06)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.04)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::duplicate), 1u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::out_of_order), 1u);
+  // The good samples around them still pass.
+  EXPECT_EQ(f.matcher.add_sample(sample(0.08)).size(), 1u);
+  EXPECT_EQ(f.matcher.stats().samples_matched, 2u);
+}
+
+TEST(FrameMatcher, RejectsOutOfOrderAndDuplicateBeaconsPerStation) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 20.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 25.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 25.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 25.0));  // another station's time line
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::duplicate), 1u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::out_of_order), 1u);
+  EXPECT_EQ(f.matcher.stats().beacons_accepted, 2u);
+}
+
+TEST(FrameMatcher, TracksANeighbourThatAppearsDisappearsAndReturns) {
+  Fixture f;
+  auto tick = [&](double t, bool neighbour_present) {
+    f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+    if (neighbour_present) f.matcher.add_beacon(beacon(kNeighbour, t, 180.0, Eigen::Vector2d::Zero(), 0.0));
+  };
+  tick(0.0, false);
+  tick(0.1, false);
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.05)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::unknown_neighbour), 1u);
+  EXPECT_TRUE(f.matcher.neighbours().empty());
+
+  for (int k = 2; k <= 10; ++k) tick(0.1 * k, true);  // appears at 0.2 s
+  EXPECT_EQ(f.matcher.neighbours(), std::vector<std::uint32_t>{kNeighbour});
+  const auto first = f.matcher.add_sample(sample(0.55));
+  ASSERT_EQ(first.size(), 1u);
+
+  for (int k = 11; k <= 50; ++k) tick(0.1 * k, false);  // gone for 4 s > history_s
+  EXPECT_TRUE(f.matcher.neighbours().empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(4.95)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::unknown_neighbour), 2u);
+
+  for (int k = 51; k <= 53; ++k) tick(0.1 * k, true);  // back
+  const auto again = f.matcher.add_sample(sample(5.25));
+  ASSERT_EQ(again.size(), 1u);
+  // A new odometry chain: the two sightings' odometry must not be compared.
+  EXPECT_NE(again[0].tx_segment, first[0].tx_segment);
+}
+
+TEST(FrameMatcher, IntegratesDisplacementsInTheBodyFrameOfThePreviousBeacon) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 0.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 0.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.2, 0.0));
+  // The neighbour heads east (yaw 0), moves 1 m forward, turns north, moves 1 m forward (north).
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 90.0, {0.0, 0.0}, -1.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 0.0, {1.0, 0.0}));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 0.0, {1.0, 0.0}));
+  const auto m1 = f.matcher.add_sample(sample(0.1));
+  const auto m2 = f.matcher.add_sample(sample(0.15));
+  ASSERT_EQ(m1.size(), 1u);
+  ASSERT_EQ(m2.size(), 1u);
+  EXPECT_NEAR((m1[0].tx_odometry - Eigen::Vector2d(1.0, 0.0)).norm(), 0.0, kOdometryTolerance);
+  EXPECT_NEAR((m2[0].tx_odometry - Eigen::Vector2d(1.0, 0.5)).norm(), 0.0, kOdometryTolerance);
+  EXPECT_EQ(m1[0].tx_segment, m2[0].tx_segment);
+  EXPECT_NE(m1[0].tx_segment, 0u);
+}
+
+TEST(FrameMatcher, ABeaconWithoutDisplacementBreaksTheOdometryChain) {
+  Fixture f;
+  for (double t : {0.0, 0.1, 0.2}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 0.0, {0.0, 0.0}, -1.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 0.0, {0.0, 0.0}, -1.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 0.0, {0.3, 0.0}, 0.01));
+  const auto no_odometry = f.matcher.add_sample(sample(0.05));
+  const auto new_chain = f.matcher.add_sample(sample(0.15));
+  ASSERT_EQ(no_odometry.size(), 1u);
+  ASSERT_EQ(new_chain.size(), 1u);
+  EXPECT_EQ(no_odometry[0].tx_segment, 0u);  // heading is known, odometry is not
+  EXPECT_NE(new_chain[0].tx_segment, 0u);
+}
+
+TEST(FrameMatcher, CountsEveryKindOfBadInputAndKeepsTheGoodOnes) {
+  Fixture f;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 10.0));
+  f.matcher.add_beacon(beacon(kNeighbour, nan, 20.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, inf));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 360.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 360.1));  // CAM "unavailable"
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, -0.5));
+  BeaconData bad_led = beacon(kNeighbour, 0.0, 20.0);
+  bad_led.emitters.push_back(bad_led.emitters.front());
+  bad_led.emitters.back().led_id = 5;
+  bad_led.emitters.back().emitter.power_w = 0.0;
+  f.matcher.add_beacon(bad_led);  // accepted, without LED 5
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 20.0));
+
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.01, nan)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.02, -1e-9)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.03, 0.0)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.04, 1e-6, kNeighbour, 5)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.05, 1e-6, kNeighbour, 0, kEgo, 9)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.06, 1e-6, kNeighbour, 0, 3)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.07, 1e-6, kEgo)).empty());
+  EXPECT_EQ(f.matcher.add_sample(sample(0.08)).size(), 1u);
+
+  const InputStats& s = f.matcher.stats();
+  EXPECT_EQ(s.count(RejectReason::non_finite), 3u);  // NaN time, inf heading, NaN rss
+  EXPECT_EQ(s.count(RejectReason::heading_out_of_range), 3u);
+  EXPECT_EQ(s.count(RejectReason::non_positive), 3u);  // LED power 0, rss < 0, rss = 0
+  EXPECT_EQ(s.count(RejectReason::unknown_emitter), 1u);
+  EXPECT_EQ(s.count(RejectReason::unknown_detector), 1u);
+  EXPECT_EQ(s.count(RejectReason::wrong_receiver), 1u);
+  EXPECT_EQ(s.count(RejectReason::unknown_neighbour), 1u);  // its own light
+  EXPECT_EQ(s.beacons_accepted, 4u);
+  EXPECT_EQ(s.samples_matched, 1u);
+}
+
+TEST(FrameMatcher, RejectsSamplesBeforeTheEgoHasAnyHeading) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 20.0));
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.0)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::no_own_heading), 1u);
+}
+
+TEST(FrameMatcher, LogsOncePerReasonAndStation) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  for (int i = 0; i < 100; ++i) f.matcher.add_sample(sample(0.001 * i, -1.0));
+  for (int i = 0; i < 100; ++i) f.matcher.add_sample(sample(0.001 * i, -1.0, 3));
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::non_positive), 200u);
+  ASSERT_EQ(f.log.size(), 2u);  // one per station, the default interval (10 s) not yet over
+  EXPECT_NE(f.log[0].find("non_positive"), std::string::npos) << f.log[0];
+  EXPECT_NE(f.log[0].find("station 2"), std::string::npos) << f.log[0];
+  EXPECT_NE(f.log[1].find("station 3"), std::string::npos) << f.log[1];
+}
+
+TEST(RejectLog, RepeatsAtMostOncePerIntervalWithTheNumberSuppressed) {
+  std::vector<std::string> lines;
+  double now = 0.0;
+  RejectLog log([&](const std::string& l) { lines.push_back(l); }, 10.0, [&] { return now; });
+  for (int i = 0; i < 5; ++i) log.report(RejectReason::stale, 7, "x");
+  EXPECT_EQ(lines.size(), 1u);
+  now = 10.5;
+  log.report(RejectReason::stale, 7, "x");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_NE(lines[1].find("4 more"), std::string::npos) << lines[1];
+  log.report(RejectReason::gap, 7, "x");  // another reason: its own first line
+  EXPECT_EQ(lines.size(), 3u);
+}
+
+TEST(FrameMatcher, InvalidOptionsThrowNamingTheField) {
+  FrameMatcherOptions o;
+  o.max_beacon_gap_s = 0.0;
+  try {
+    FrameMatcher m(test::front_sensor_vehicle(kEgo), o);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_beacon_gap_s"), std::string::npos);
+  }
+  VehicleConfig bad = test::front_sensor_vehicle(kEgo);
+  bad.detectors[0].detector.area_m2 = -1.0;
+  EXPECT_THROW(FrameMatcher(bad, FrameMatcherOptions{}), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,162 @@
+// The RAII services against real Fast DDS participants, in one process (one domain per test).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
+#include <thread>
+
+#include "rotation_scenario.hpp"
+#include "test_domain.hpp"
+#include "v2vlp/participants/localization_service.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/publishers.hpp"
+#include "v2vlp/participants/subscribers.hpp"
+#include "v2vlp/participants/topics.hpp"
+#include "v2vlp_typesPubSubTypes.h"
+
+namespace {
+
+using namespace v2vlp;
+using namespace v2vlp::participants;
+namespace dds = eprosima::fastdds::dds;
+using namespace std::chrono_literals;
+
+// The in-process tests take domains 0..99 of this binary's range (tests/dds uses the next 100).
+constexpr int kBinaryOffset = 0;
+// Same bound as the estimator test: noiseless readings, exact headings.
+constexpr double kPoseTolerance = 1e-6;
+// Discovery between two participants of one process (shared memory) takes well under a second;
+// 10 s only bounds a failure.
+constexpr auto kMatchTimeout = 10s;
+
+class ServiceTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { load_profiles(std::string(V2VLP_TEST_PROFILES)); }
+  int domain() const { return test::test_domain_id(kBinaryOffset); }
+};
+
+template <class F>
+bool wait_until(F done, std::chrono::steady_clock::duration timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+TEST_F(ServiceTest, ServicesOnOneParticipantShareTheTopicsAndRemoveOnlyWhatTheyCreated) {
+  OwnedParticipant p(domain());
+  {
+    BeaconPublisher beacons(p.get());
+    LocalizationService a(p.get(), test::front_sensor_vehicle(1), {});
+    LocalizationService b(p.get(), test::front_sensor_vehicle(2), {});
+    EXPECT_NE(p.get().lookup_topicdescription(kBeaconTopic), nullptr);
+    EXPECT_NE(p.get().lookup_topicdescription(kRelativePoseTopic), nullptr);
+  }
+  EXPECT_EQ(p.get().lookup_topicdescription(kBeaconTopic), nullptr);
+  EXPECT_EQ(p.get().lookup_topicdescription(kPhotodiodeTopic), nullptr);
+  EXPECT_TRUE(p.get().find_type("v2vlp::msg::Beacon").empty());
+  EXPECT_TRUE(p.get().find_type("v2vlp::msg::RelativePose").empty());
+}
+
+TEST_F(ServiceTest, LeavesTheApplicationsOwnTopicAlone) {
+  OwnedParticipant p(domain());
+  dds::TypeSupport type(new msg::BeaconPubSubType());
+  ASSERT_EQ(type.register_type(&p.get()), ReturnCode_t::RETCODE_OK);
+  dds::Topic* own = p.get().create_topic(kBeaconTopic, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  ASSERT_NE(own, nullptr);
+  { BeaconPublisher beacons(p.get()); }
+  EXPECT_EQ(p.get().lookup_topicdescription(kBeaconTopic), own);
+  EXPECT_FALSE(p.get().find_type(type.get_type_name()).empty());
+  EXPECT_EQ(p.get().delete_topic(own), ReturnCode_t::RETCODE_OK);
+}
+
+TEST_F(ServiceTest, AConstructorThatFailsNamesTheStepAndLeavesNothingBehind) {
+  OwnedParticipant p(domain());
+  LocalizationServiceOptions o;
+  o.relative_pose_writer_profile = "no_such_profile";
+  try {
+    LocalizationService s(p.get(), test::front_sensor_vehicle(1), o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("create data writer v2vlp/relative_pose (profile no_such_profile)"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    BeaconPublisher b(p.get(), "nor_this_one");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("create data writer v2vlp/beacon (profile nor_this_one)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(p.get().lookup_topicdescription(kBeaconTopic), nullptr);
+  EXPECT_EQ(p.get().lookup_topicdescription(kRelativePoseTopic), nullptr);
+  EXPECT_TRUE(p.get().find_type("v2vlp::msg::Beacon").empty());
+}
+
+TEST_F(ServiceTest, PublishesCorrectRelativePosesFromBeaconsAndSamplesOverDds) {
+  // The vehicle's side (publishers, and a recorder) on one participant, the service on another.
+  OwnedParticipant vehicle_side(domain()), service_side(domain());
+  BeaconPublisher beacons(vehicle_side.get());
+  PhotodiodePublisher samples(vehicle_side.get());
+  std::mutex mutex;
+  std::vector<msg::RelativePose> received;
+  RelativePoseSubscription poses(vehicle_side.get(), [&](const msg::RelativePose& p) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(p);
+  });
+  test::Scenario s = test::facing_pair();
+  s.duration_s = 3.0;  // vehicle 1 turns over [0.5, 2.5] s
+  LocalizationService service(service_side.get(), s.vehicles[0].config, {});
+  // Both ends of every link: a best-effort reader drops what arrives before it knows the writer.
+  ASSERT_TRUE(wait_until([&] { return beacons.matched_readers() >= 1 && samples.matched_readers() >= 1 &&
+                                      service.matched_beacon_writers() >= 1 &&
+                                      service.matched_photodiode_writers() >= 1 && poses.matched_writers() >= 1; },
+                         kMatchTimeout));
+
+  const auto bs = s.beacons();
+  const auto ss = s.samples();
+  std::size_t b = 0;
+  for (const auto& x : ss) {
+    while (b < bs.size() && bs[b].time_s <= x.time_s) beacons.publish(bs[b++]);
+    samples.publish(x);
+    // Best-effort readers keep a bounded history: pace the writes like a sensor would.
+    std::this_thread::sleep_for(1ms);
+  }
+  // Bad input on the wire is counted, not fatal.
+  PhotodiodeData bad = ss.back();
+  bad.rx_station_id = 1;
+  bad.time_s += 1.0;
+  bad.rss_w = std::numeric_limits<double>::quiet_NaN();
+  samples.publish(bad);
+  ASSERT_TRUE(wait_until([&] { return service.stats().input.count(RejectReason::non_finite) == 1; }, kMatchTimeout));
+
+  const ServiceStats st = service.stats();
+  EXPECT_GT(st.poses_published, 50u) << "beacons " << st.input.beacons_accepted << " samples " << st.input.samples_received
+                                     << " matched " << st.input.samples_matched << " rejected " << st.input.rejected_total()
+                                     << " unpaired " << st.estimator.unpaired << " moved " << st.estimator.moved;
+  // Only vehicle 1's samples reach its service (content filter on rx_station_id).
+  EXPECT_EQ(st.input.count(RejectReason::wrong_receiver), 0u);
+  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(mutex); return received.size() >= st.poses_published; },
+                         kMatchTimeout));
+  std::lock_guard<std::mutex> lock(mutex);
+  int ok = 0;
+  for (const auto& p : received) {
+    EXPECT_EQ(p.ego_station_id(), 1u);
+    EXPECT_EQ(p.neighbour_station_id(), 2u);
+    if (p.status() != "ok") continue;
+    ++ok;
+    const auto truth = s.truth(1, 2, p.time_s());
+    EXPECT_NEAR((Eigen::Vector2d(p.x_forward_m(), p.y_left_m()) - truth.position_body).norm(), 0.0, kPoseTolerance);
+    EXPECT_NEAR(p.range_m(), truth.position_body.norm(), kPoseTolerance);
+  }
+  EXPECT_GT(ok, 50);
+}
+
+}  // namespace

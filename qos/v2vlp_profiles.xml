@@ -1,0 +1,199 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  v2vlp QoS profiles (Fast DDS 2.9 XML). The v2vlp commands load this file by default; replace it
+  with FASTRTPS_DEFAULT_PROFILES_FILE=FILE or with the commands' profiles option. The participants
+  library looks every DataWriter/DataReader QoS up here by profile name: a replacement file must
+  define the same data_writer/data_reader profile names.
+
+  Rates: a beacon every 0.1 s (the highest CAM rate, 10 Hz), photodiode samples at tens of Hz.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <!-- Shared memory between processes of one host (one vehicle's ECU), UDPv4 between hosts. -->
+      <transport_descriptor>
+        <transport_id>v2vlp_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>v2vlp_udpv4</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!-- Small deployments: simple (multicast) discovery. -->
+    <participant profile_name="v2vlp_participant" is_default_profile="true">
+      <rtps>
+        <name>v2vlp</name>
+        <userTransports>
+          <transport_id>v2vlp_shm</transport_id>
+          <transport_id>v2vlp_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!--
+      Large deployments (many vehicles, e.g. a SUMO scenario): discovery through a Discovery Server
+      instead of multicast, so that discovery traffic grows with the number of participants, not
+      with its square. Start the server first:
+          fastdds discovery -i 0 -l 127.0.0.1 -p 11811
+      (server id 0 has the GUID prefix below; on several hosts use the server host's address in
+      the locator below and in -l).
+    -->
+    <participant profile_name="v2vlp_participant_discovery_client">
+      <rtps>
+        <name>v2vlp</name>
+        <userTransports>
+          <transport_id>v2vlp_shm</transport_id>
+          <transport_id>v2vlp_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
+            <discoveryServersList>
+              <RemoteServer prefix="44.53.00.5f.45.50.52.4f.53.49.4d.41">
+                <metatrafficUnicastLocatorList>
+                  <locator>
+                    <udpv4>
+                      <address>127.0.0.1</address>
+                      <port>11811</port>
+                    </udpv4>
+                  </locator>
+                </metatrafficUnicastLocatorList>
+              </RemoteServer>
+            </discoveryServersList>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!--
+      Beacons: the latest state is what counts, a lost one is replaced 0.1 s later, so BEST_EFFORT
+      and KEEP_LAST small. Deadline 0.25 s = 2.5 beacon periods (two beacons missed in a row);
+      lifespan 0.5 s = 5 periods: an older beacon is useless for the localizer's frame matching.
+      Lifespan compares the DDS source timestamp with the reader's clock: hosts need synchronised
+      clocks (GNSS time on vehicles).
+    -->
+    <data_writer profile_name="v2vlp_beacon_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>  <!-- keyed topics: one instance per station/link, hundreds with the SUMO bridge; 0 = unlimited (Fast DDS default: 10 instances) -->
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>250000000</nanosec></period></deadline>
+        <lifespan><duration><sec>0</sec><nanosec>500000000</nanosec></duration></lifespan>
+      </qos>
+    </data_writer>
+    <!-- Requested deadline 1 s (10 periods): compatible with the writer's 0.25 s; a reader that
+         needs a tighter one asks for it. Depth 4 per station absorbs a burst between two takes. -->
+    <data_reader profile_name="v2vlp_beacon_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>4</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><sec>1</sec><nanosec>0</nanosec></period></deadline>
+      </qos>
+    </data_reader>
+
+    <!-- Photodiode samples: a stream; a lost sample only thins the stream, so BEST_EFFORT. -->
+    <data_writer profile_name="v2vlp_photodiode_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="v2vlp_photodiode_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>64</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- Relative poses: the product; RELIABLE, and TRANSIENT_LOCAL with a short history so that a
+         late-joining consumer (display, recorder) gets the latest poses at once. -->
+    <data_writer profile_name="v2vlp_relative_pose_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>20</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="v2vlp_relative_pose_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
+    <!-- Ground truth (simulation only): the latest position per station. -->
+    <data_writer profile_name="v2vlp_ground_truth_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="v2vlp_ground_truth_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,316 @@
+// Multi-process tests over real Fast DDS: `v2vlp vehicle` replays a log generated from the forward
+// model, `v2vlp localizer` processes localize the vehicles, `v2vlp record` writes the poses, and
+// the recorded poses are compared with the scenario's truth. One DDS domain per test.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "rotation_scenario.hpp"
+#include "test_domain.hpp"
+#include "v2vlp/io/csv.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/subscribers.hpp"
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+extern char** environ;
+
+namespace {
+
+using namespace v2vlp;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// tests/dds take domains 100.. of the test range (the in-process participants tests take 0..99).
+constexpr int kBinaryOffset = 100;
+// The log is noiseless and every heading exact at the beacons (turns start and stop on beacon
+// times at constant rates): the solvers give ~1e-9 m; the CSV carries 17 significant digits.
+// 1e-6 m leaves room for ill-conditioned pairs and is far below any real sensor's resolution.
+constexpr double kPoseTolerance = 1e-6;
+constexpr double kHeadingToleranceDeg = 1e-6;
+// Replay at twice real time: the 12 s log takes 6 s.
+constexpr const char* kRate = "2";
+// Discovery takes well under a second; on a loaded 2-core CI machine starting four processes can
+// take several, so the vehicle waits up to 30 s for its readers before it gives up.
+constexpr const char* kWaitTimeout = "30";
+// A process that should exit on its own gets this long before the test fails.
+constexpr auto kExitTimeout = 60s;
+
+class Process {
+ public:
+  Process(const std::vector<std::string>& args, const fs::path& log_file) {
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(V2VLP_EXECUTABLE));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+    const int rc = posix_spawn(&pid_, V2VLP_EXECUTABLE, &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) throw std::runtime_error("posix_spawn failed");
+  }
+  ~Process() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  void signal(int sig) const { ::kill(pid_, sig); }
+  // The exit status (128 + signal when killed), or -1 on timeout.
+  int wait(std::chrono::steady_clock::duration timeout = kExitTimeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+struct Row {
+  double time_s;
+  std::uint32_t ego, neighbour;
+  Eigen::Vector2d position;
+  double relative_heading_deg, range_m;
+  std::string method, status;
+};
+
+class PipelineTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    domain_ = std::to_string(test::test_domain_id(kBinaryOffset));
+    RecordProperty("domain", domain_);
+    std::cerr << "DDS domain " << domain_ << "\n";
+    dir_ = fs::temp_directory_path() /
+           ("v2vlp_dds_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_ / "log");
+    scenario_ = test::facing_pair();
+    test::write_fleet_json(scenario_, (dir_ / "FLEET.json").string());
+    test::write_replay_log(scenario_, (dir_ / "log").string());
+  }
+  void TearDown() override {
+    if (HasFailure()) {  // the processes' output, to see why
+      for (const auto& f : fs::directory_iterator(dir_))
+        if (f.path().extension() == ".txt") {
+          std::ifstream in(f.path());
+          std::cerr << "---- " << f.path().filename() << "\n" << in.rdbuf() << "\n";
+        }
+    }
+    fs::remove_all(dir_);
+  }
+
+  std::unique_ptr<Process> start(const std::string& name, std::vector<std::string> args) {
+    args.insert(args.end(), {"--domain", domain_});
+    return std::make_unique<Process>(args, dir_ / (name + ".txt"));
+  }
+  std::unique_ptr<Process> recorder(double until_idle_s) {
+    return start("record", {"record", "--out", (dir_ / "poses.csv").string(), "--until-idle",
+                            std::to_string(until_idle_s)});
+  }
+  std::unique_ptr<Process> localizer(int station, const std::string& tag = "") {
+    return start("localizer" + std::to_string(station) + tag,
+                 {"localizer", "--fleet", (dir_ / "FLEET.json").string(), "--station-id", std::to_string(station)});
+  }
+  std::unique_ptr<Process> vehicle(int wait_readers, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {"vehicle", "--fleet", (dir_ / "FLEET.json").string(), "--replay",
+                                     (dir_ / "log").string(), "--rate", kRate, "--wait-readers",
+                                     std::to_string(wait_readers), "--wait-timeout", kWaitTimeout};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return start("vehicle", args);
+  }
+
+  std::vector<Row> read_poses() const {
+    std::ifstream in(dir_ / "poses.csv");
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header,
+              "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,"
+              "status");
+    in.seekg(0);
+    io::CsvReader csv(in, "poses.csv");
+    std::vector<Row> rows;
+    io::CsvRow r;
+    while (csv.next(r)) {
+      rows.push_back({csv.finite(r, 0), static_cast<std::uint32_t>(csv.integer(r, 1, 0, 1LL << 32)),
+                      static_cast<std::uint32_t>(csv.integer(r, 2, 0, 1LL << 32)),
+                      {csv.finite(r, 3), csv.finite(r, 4)}, csv.finite(r, 5), csv.finite(r, 6),
+                      std::string(csv.text(r, 7)), std::string(csv.text(r, 8))});
+    }
+    return rows;
+  }
+
+  // Every unambiguous pose matches the truth; returns the number checked per (ego, method).
+  std::map<std::pair<std::uint32_t, std::string>, int> check_against_truth(const std::vector<Row>& rows) const {
+    std::map<std::pair<std::uint32_t, std::string>, int> checked;
+    for (const auto& row : rows) {
+      if (row.status != "ok") continue;
+      const auto truth = scenario_.truth(row.ego, row.neighbour, row.time_s);
+      EXPECT_NEAR((row.position - truth.position_body).norm(), 0.0, kPoseTolerance)
+          << "ego " << row.ego << " t=" << row.time_s << " " << row.method;
+      // Clockwise on the wire: minus the counter-clockwise relative yaw.
+      EXPECT_NEAR(angle_diff(deg_to_rad(row.relative_heading_deg), -truth.relative_yaw), 0.0,
+                  deg_to_rad(kHeadingToleranceDeg));
+      EXPECT_NEAR(row.range_m, truth.position_body.norm(), kPoseTolerance);
+      ++checked[std::make_pair(row.ego, row.method)];
+    }
+    return checked;
+  }
+
+  std::string domain_;
+  fs::path dir_;
+  test::Scenario scenario_;
+};
+
+TEST_F(PipelineTest, ReplayLocalizersAndRecorderTurnALogIntoCorrectRelativePoses) {
+  auto record = recorder(3.0);
+  auto loc1 = localizer(1);
+  auto loc2 = localizer(2);
+  auto replay = vehicle(2);
+  ASSERT_EQ(replay->wait(), 0);
+  ASSERT_EQ(record->wait(), 0);
+  // SIGINT/SIGTERM: clean shutdown, exit status 0.
+  loc1->signal(SIGTERM);
+  loc2->signal(SIGINT);
+  EXPECT_EQ(loc1->wait(), 0);
+  EXPECT_EQ(loc2->wait(), 0);
+
+  const auto rows = read_poses();
+  const auto checked = check_against_truth(rows);
+  // Each vehicle sees its own photodiode turn (rx_rotation) and the other's light turn
+  // (tx_rotation): 2 s turns at 50 Hz, less the first 0.3 s until the turn reaches 3 deg.
+  constexpr int kMinPerMethod = 40;
+  for (std::uint32_t ego : {1u, 2u}) {
+    EXPECT_GE(checked.count({ego, "rx_rotation"}) ? checked.at({ego, "rx_rotation"}) : 0, kMinPerMethod) << ego;
+    EXPECT_GE(checked.count({ego, "tx_rotation"}) ? checked.at({ego, "tx_rotation"}) : 0, kMinPerMethod) << ego;
+  }
+}
+
+TEST_F(PipelineTest, ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining) {
+  auto record = recorder(3.0);
+  auto loc1 = localizer(1);
+  auto replay = vehicle(1);
+  std::this_thread::sleep_for(3s);  // the replay is at log time ~5 s
+  auto loc2 = localizer(2);
+  ASSERT_EQ(replay->wait(), 0);
+  ASSERT_EQ(record->wait(), 0);
+  loc1->signal(SIGTERM);
+  loc2->signal(SIGTERM);
+  EXPECT_EQ(loc1->wait(), 0);
+  EXPECT_EQ(loc2->wait(), 0);
+
+  const auto rows = read_poses();
+  check_against_truth(rows);
+  int late = 0;
+  for (const auto& r : rows) {
+    if (r.ego != 2) continue;
+    // It started 3 s (6 s of log) after the replay: it cannot have heard anything before log
+    // time 4 s even if the replay began the instant the vehicle process started.
+    EXPECT_GE(r.time_s, 4.0);
+    if (r.status == "ok") ++late;
+  }
+  // Log 5.5..7.5 s (vehicle 1 turns: tx for 2) and 8..10 s (vehicle 2 turns: rx).
+  EXPECT_GE(late, 40);
+}
+
+TEST_F(PipelineTest, AKilledLocalizerResumesPublishingAfterARestart) {
+  auto record = recorder(3.0);
+  auto loc1 = localizer(1);
+  auto loc2 = localizer(2);
+  auto replay = vehicle(2);
+  std::this_thread::sleep_for(2500ms);
+  loc1->signal(SIGKILL);
+  EXPECT_EQ(loc1->wait(), 128 + SIGKILL);
+  std::this_thread::sleep_for(500ms);
+  auto restarted = localizer(1, "_restarted");  // restarted by ~3 s: log time <= 6 s
+  ASSERT_EQ(replay->wait(), 0);
+  ASSERT_EQ(record->wait(), 0);
+  restarted->signal(SIGTERM);
+  loc2->signal(SIGTERM);
+  EXPECT_EQ(restarted->wait(), 0);
+  EXPECT_EQ(loc2->wait(), 0);
+
+  const auto rows = read_poses();
+  check_against_truth(rows);
+  int after_restart = 0;
+  for (const auto& r : rows)
+    if (r.ego == 1 && r.time_s > 7.5 && r.status == "ok") ++after_restart;
+  // Log 8..10 s: vehicle 2 turns (tx_rotation for vehicle 1), 10.5..11.5 s: both turn.
+  EXPECT_GE(after_restart, 40);
+}
+
+// A copy of the shipped profiles file with the beacon writer made RELIABLE.
+std::string reliable_beacon_profiles() {
+  std::ifstream in(V2VLP_TEST_PROFILES);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const auto writer = xml.find("profile_name=\"v2vlp_beacon_writer\"");
+  const std::string best_effort = "<reliability><kind>BEST_EFFORT</kind></reliability>";
+  const auto at = xml.find(best_effort, writer);
+  if (writer == std::string::npos || at == std::string::npos) return {};
+  return xml.replace(at, best_effort.size(), "<reliability><kind>RELIABLE</kind></reliability>");
+}
+
+TEST_F(PipelineTest, TheVehicleFollowsTheXmlProfileAReliableReaderOfBestEffortBeaconsReceivesNothing) {
+  // This process: the shipped profiles plus one test reader profile that asks for RELIABLE beacons.
+  participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
+  const fs::path reader_xml = dir_ / "reader.xml";
+  std::ofstream(reader_xml) << R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
+  <data_reader profile_name="test_reliable_beacon_reader">
+    <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+  </data_reader>
+</profiles></dds>)";
+  ASSERT_EQ(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(reader_xml.string()),
+            ReturnCode_t::RETCODE_OK);
+  const std::string xml = reliable_beacon_profiles();
+  ASSERT_FALSE(xml.empty());
+  const fs::path relaxed = dir_ / "reliable_beacons.xml";
+  std::ofstream(relaxed) << xml;
+  scenario_.duration_s = 3.0;
+  test::write_replay_log(scenario_, (dir_ / "log").string());
+
+  participants::OwnedParticipant p(std::stoi(domain_));
+  participants::BeaconSubscription best_effort(p.get(), {});
+  participants::PhotodiodeSubscription samples(p.get(), {});
+  {
+    participants::BeaconSubscription reliable(p.get(), {}, "test_reliable_beacon_reader");
+    auto replay = vehicle(1);  // shipped profiles: BEST_EFFORT beacons
+    ASSERT_EQ(replay->wait(), 0);
+    EXPECT_GT(best_effort.received(), 0u);
+    EXPECT_EQ(reliable.received(), 0u);
+    EXPECT_GT(reliable.incompatible_qos_events(), 0);
+  }
+  {
+    participants::BeaconSubscription reliable(p.get(), {}, "test_reliable_beacon_reader");
+    auto replay = vehicle(1, {"--profiles", relaxed.string()});  // RELIABLE beacons: now they match
+    ASSERT_EQ(replay->wait(), 0);
+    EXPECT_GT(reliable.received(), 0u);
+    EXPECT_EQ(reliable.incompatible_qos_events(), 0);
+  }
+}
+
+}  // namespace
