@@ -401,8 +401,9 @@ TEST(TwoSampleSolverOptions, DefaultScanFindsTheSameRootsAsAFineScan) {
       // Filtered (what users get): the same positions. Unfiltered, only the count is compared:
       // its extra roots sit near dark points (a cosine ~ 0, ranges of millimetres), where a root
       // is located only to ~sqrt(eps) and means nothing physically.
-      if (coarse_o.physical_filters)
+      if (coarse_o.physical_filters) {
         for (const auto& cb : b.candidates) EXPECT_LE(best_error(a, cb.position), kNoiselessTolM) << i;
+      }
     }
   }
   EXPECT_EQ(differ, 0);

@@ -1,0 +1,151 @@
+#pragma once
+// The accuracy evaluation: each recorded relative pose joined with the ground truth of both
+// vehicles at the pose's time, statistics per (scenario, fleet, method), one report over any
+// number of runs.
+//
+// Definitions (also written into report.json under "definitions"):
+//  - error: distance between the estimated and the true neighbour centre in the ego's body
+//    frame, true = ego_pose.to_body(neighbour_centre), both poses interpolated from truth.csv
+//    at the pose's time (linear in position, circular in heading). A pose without truth for
+//    either vehicle at its time (outside the span, in a gap, unknown station) is unmatched:
+//    counted, not in the statistics.
+//  - count: poses with a position that matched the truth. Statistics include every such pose,
+//    whatever its status (an ambiguous pose was published, so its error counts).
+//  - coverage: share of link instants (ego, neighbour, time) of links.csv, i.e. time steps
+//    with at least one visible LED->photodiode link, for which the method published a pose
+//    with a position for that (ego, neighbour) within +-coverage_window_s; null without links.csv.
+//  - error versus range: the same statistics in bins of range_bin_m of the true range.
+//  - active zone (after seed 001: the region where accuracy matters, rather than everywhere
+//    light happens to reach): true neighbour centre within active_zone_range_m of the ego
+//    centre and laterally within active_zone_lanes lane widths (|y_left| <= 1.5 * 3.5 m =
+//    5.25 m by default: the ego's lane and the adjacent ones, to their outer edges). Decided
+//    from the truth, so the estimate cannot move a pose in or out of the zone.
+//  - ambiguous share: outputs with status "ambiguous" over all outputs of the method.
+//  - crlb_m: median of the bound's position standard deviation; error_over_crlb: median of
+//    error / bound; candidate_correct_share: share of candidate_correct = 1; nees_mean: mean
+//    of e^T C^-1 e over poses with a positive-definite covariance (2 for a consistent
+//    estimator). Each only when its columns are in poses.csv, else null.
+//  - percentiles: see statistics.hpp (linear interpolation between order statistics).
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "v2vlp/evaluation/inputs.hpp"
+#include "v2vlp/evaluation/statistics.hpp"
+#include "v2vlp/evaluation/truth.hpp"
+
+namespace v2vlp::evaluation {
+
+struct Options {
+  TruthTrajectories::Options truth;
+  // A pose stamped within this of a link instant covers it: at the 20 Hz beacon rate this
+  // tolerates one missed update either side without counting a stale pose as coverage.
+  double coverage_window_s = 0.1;
+  double lane_width_m = 3.5;          // a motorway / urban arterial lane
+  double active_zone_lanes = 1.5;     // lateral half-width of the active zone in lane widths
+  double active_zone_range_m = 30.0;  // seed 001-style zone: the neighbours that matter
+  double range_bin_m = 5.0;
+
+  double active_zone_half_width_m() const { return active_zone_lanes * lane_width_m; }
+  // Throws std::invalid_argument naming the field when a value is not finite or not > 0.
+  void validate() const;
+};
+
+// One run: one scenario with one fleet. The poses, truth and links are tables as read (their
+// errors are carried into the report).
+struct RunInput {
+  std::string scenario;
+  std::string fleet;
+  Table<PoseRow> poses;
+  Table<TruthRow> truth;
+  std::optional<Table<LinkRow>> links;
+  std::string plot_dir;                      // relative to the output directory; "" = the directory itself
+  std::optional<std::uint32_t> top_view_ego;  // default: the ego with the most matched poses
+};
+
+// The same by file names; load_run reads them (InputError when one cannot be read at all).
+struct RunFiles {
+  std::string scenario;
+  std::string fleet;
+  std::string poses_path;
+  std::string truth_path;
+  std::optional<std::string> links_path;
+  std::string plot_dir;
+  std::optional<std::uint32_t> top_view_ego;
+};
+RunInput load_run(const RunFiles& files);
+
+// One pose joined with the truth (only truth-matched rows are kept).
+struct MatchedPose {
+  double time_s = 0.0;
+  std::uint32_t ego = 0, neighbour = 0;
+  std::string method, status;
+  bool has_position = false;
+  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  // ego body frame [m]
+  Eigen::Vector2d truth = Eigen::Vector2d::Zero();     // ego body frame [m]
+  double error_m = 0.0;                                // valid when has_position
+  double true_range_m = 0.0;
+  bool in_active_zone = false;
+  std::optional<double> crlb_m;
+  std::optional<bool> candidate_correct;
+  std::optional<double> nees;
+};
+
+struct SubsetStats {
+  std::size_t outputs = 0;  // outputs of the method in the subset, with or without a position
+  ErrorStats errors;        // over positioned, truth-matched poses
+  std::optional<std::size_t> link_instants, covered_link_instants;  // without links.csv: nullopt
+  std::optional<double> coverage;
+  std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb, nees_mean;
+};
+
+struct RangeBin {
+  double from_m = 0.0, to_m = 0.0;
+  ErrorStats errors;
+};
+
+struct MethodResult {
+  std::string method;
+  std::size_t rows = 0;              // valid rows of this method in poses.csv
+  std::size_t without_position = 0;  // outputs that carried no position
+  std::size_t unmatched = 0;         // rows without truth at their time
+  SubsetStats all;
+  SubsetStats active_zone;  // subset decided from the truth; unmatched rows are outside it
+  std::vector<RangeBin> by_range;
+};
+
+struct RunResult {
+  std::string scenario, fleet, plot_dir;
+  std::optional<std::uint32_t> top_view_ego;
+  std::string poses_source, truth_source, links_source;  // links_source "" without links.csv
+  std::size_t pose_rows = 0, truth_rows = 0, link_rows = 0;
+  std::vector<std::string> rejected;  // one message per rejected row, in poses, truth, links order
+  std::size_t unmatched_outside_span = 0, unmatched_in_gap = 0, unmatched_unknown_station = 0,
+              unmatched_self = 0;  // neighbour == ego: not a relative pose
+  std::optional<std::size_t> link_instants, active_zone_link_instants;
+  std::size_t link_instants_without_truth = 0;
+  std::vector<MethodResult> methods;  // known methods in their usual order, then others by name
+  std::vector<MatchedPose> matched;
+
+  std::size_t unmatched() const {
+    return unmatched_outside_span + unmatched_in_gap + unmatched_unknown_station + unmatched_self;
+  }
+};
+
+struct Report {
+  Options options;
+  std::vector<RunResult> runs;
+  std::size_t rejected_rows() const;
+};
+
+// Evaluates every run. Throws std::invalid_argument for invalid options, an empty scenario or
+// fleet name, or the same (scenario, fleet) twice.
+Report evaluate(const std::vector<RunInput>& runs, const Options& options);
+RunResult evaluate_run(const RunInput& run, const Options& options);
+
+}  // namespace v2vlp::evaluation

@@ -1,0 +1,37 @@
+#pragma once
+// The report's files: report.json (stable key order, numbers finite or null, never NaN),
+// report.md (one markdown table per scenario and fleet, method rows), and the plots of
+// plots.hpp in each run's plot directory.
+//
+// report.json:
+//   {"generator":"v2vlp eval","definitions":{...},"settings":{...},
+//    "scenarios":{"<scenario>":{"<fleet>":{"inputs":{...},"methods":{"<method>":{
+//        "count","coverage","median_m","p95_m","rmse_m","mean_m","max_m",
+//        "ambiguous_share","candidate_correct_share","crlb_m","error_over_crlb","nees_mean",
+//        "outputs","without_position","unmatched","link_instants","covered_link_instants",
+//        "error_vs_range":[{"from_m","to_m","count","median_m","p95_m","rmse_m"}...],
+//        "active_zone":{"count","coverage","median_m","p95_m","rmse_m",...}}}}}}}
+
+#include <string>
+#include <vector>
+
+#include "v2vlp/evaluation/evaluate.hpp"
+
+namespace v2vlp::evaluation {
+
+std::string report_json(const Report& report);  // pretty-printed, newline-terminated
+std::string report_markdown(const Report& report);
+// The markdown table of one run (header and method rows), as report.md has it.
+std::string run_table_markdown(const RunResult& run);
+
+struct WrittenFiles {
+  std::string report_json, report_md;  // paths
+  std::vector<std::string> plots;      // PNG paths written
+  std::vector<std::string> warnings;   // e.g. gnuplot missing: the plots were skipped
+};
+
+// Writes report.json and report.md into out_dir (created if needed) and, when `plots`, each
+// run's PNGs into out_dir/<plot_dir>. Throws std::runtime_error when a file cannot be written.
+WrittenFiles write_report(const Report& report, const std::string& out_dir, bool plots = true);
+
+}  // namespace v2vlp::evaluation

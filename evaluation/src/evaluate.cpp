@@ -1,0 +1,309 @@
+#include "v2vlp/evaluation/evaluate.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+namespace v2vlp::evaluation {
+
+namespace {
+
+// The usual reading order of the report: baselines of seed 000, then this project's
+// estimators, then the GNSS baseline. Methods not listed follow by name.
+const std::vector<std::string> kMethodOrder = {"rx_rotation", "tx_rotation", "both_rotation", "range_change",
+                                               "window",      "snapshot",    "fixed_lights",  "gnss_diff"};
+
+std::size_t method_rank(const std::string& m) {
+  const auto it = std::find(kMethodOrder.begin(), kMethodOrder.end(), m);
+  return static_cast<std::size_t>(it - kMethodOrder.begin());
+}
+
+void require_positive(double v, const char* field) {
+  if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string("evaluation options: ") + field + " must be finite and > 0");
+}
+
+std::optional<double> share(std::size_t num, std::size_t den) {
+  if (den == 0) return std::nullopt;
+  return static_cast<double>(num) / static_cast<double>(den);
+}
+
+using PairKey = std::pair<std::uint32_t, std::uint32_t>;  // (ego, neighbour)
+
+struct LinkInstant {
+  std::uint32_t ego, neighbour;
+  double time_s;
+  bool in_zone;
+};
+
+// Statistics of one subset of one method's matched poses (+ its coverage, computed apart).
+SubsetStats subset_stats(const std::vector<const MatchedPose*>& poses) {
+  SubsetStats s;
+  std::vector<double> errors, crlb, ratio, nees;
+  std::size_t ambiguous = 0, with_candidate = 0, candidate_correct = 0;
+  for (const MatchedPose* p : poses) {
+    ++s.outputs;
+    if (p->status == "ambiguous") ++ambiguous;
+    if (p->candidate_correct) {
+      ++with_candidate;
+      if (*p->candidate_correct) ++candidate_correct;
+    }
+    if (!p->has_position) continue;
+    errors.push_back(p->error_m);
+    if (p->crlb_m) {
+      crlb.push_back(*p->crlb_m);
+      if (*p->crlb_m > 0.0) ratio.push_back(p->error_m / *p->crlb_m);
+    }
+    if (p->nees) nees.push_back(*p->nees);
+  }
+  s.errors = error_stats(errors);
+  s.ambiguous_share = share(ambiguous, s.outputs);
+  s.candidate_correct_share = share(candidate_correct, with_candidate);
+  s.crlb_m = median_or_null(crlb);
+  s.error_over_crlb = median_or_null(ratio);
+  if (!nees.empty()) {
+    double sum = 0.0;
+    for (double v : nees) sum += v;
+    s.nees_mean = sum / static_cast<double>(nees.size());
+  }
+  return s;
+}
+
+}  // namespace
+
+void Options::validate() const {
+  require_positive(truth.max_gap_s, "truth.max_gap_s");
+  if (!(std::isfinite(truth.time_tolerance_s) && truth.time_tolerance_s >= 0.0))
+    throw std::invalid_argument("evaluation options: truth.time_tolerance_s must be finite and >= 0");
+  require_positive(coverage_window_s, "coverage_window_s");
+  require_positive(lane_width_m, "lane_width_m");
+  require_positive(active_zone_lanes, "active_zone_lanes");
+  require_positive(active_zone_range_m, "active_zone_range_m");
+  require_positive(range_bin_m, "range_bin_m");
+}
+
+RunInput load_run(const RunFiles& files) {
+  RunInput in;
+  in.scenario = files.scenario;
+  in.fleet = files.fleet;
+  in.poses = read_poses_file(files.poses_path);
+  in.truth = read_truth_file(files.truth_path);
+  if (files.links_path) in.links = read_links_file(*files.links_path);
+  in.plot_dir = files.plot_dir;
+  in.top_view_ego = files.top_view_ego;
+  return in;
+}
+
+std::size_t Report::rejected_rows() const {
+  std::size_t n = 0;
+  for (const auto& r : runs) n += r.rejected.size();
+  return n;
+}
+
+RunResult evaluate_run(const RunInput& run, const Options& options) {
+  options.validate();
+  RunResult out;
+  out.scenario = run.scenario;
+  out.fleet = run.fleet;
+  out.plot_dir = run.plot_dir;
+  out.top_view_ego = run.top_view_ego;
+  out.poses_source = run.poses.source;
+  out.truth_source = run.truth.source;
+  out.pose_rows = run.poses.rows.size();
+  out.truth_rows = run.truth.rows.size();
+  for (const auto& e : run.poses.errors) out.rejected.push_back(e);
+  for (const auto& e : run.truth.errors) out.rejected.push_back(e);
+  if (run.links) {
+    out.links_source = run.links->source;
+    out.link_rows = run.links->rows.size();
+    for (const auto& e : run.links->errors) out.rejected.push_back(e);
+  }
+
+  const TruthTrajectories truth(run.truth.rows, options.truth);
+  const double zone_half_width = options.active_zone_half_width_m();
+  const auto in_zone = [&](const Eigen::Vector2d& rel) {
+    return rel.norm() <= options.active_zone_range_m && std::abs(rel.y()) <= zone_half_width;
+  };
+  // The neighbour's true centre in the ego's body frame at time t, or the reason there is none.
+  const auto true_relative = [&](std::uint32_t ego, std::uint32_t nb, double t,
+                                 TruthTrajectories::Status& status) -> std::optional<Eigen::Vector2d> {
+    const auto e = truth.at(ego, t);
+    if (e.status != TruthTrajectories::Status::ok) {
+      status = e.status;
+      return std::nullopt;
+    }
+    const auto n = truth.at(nb, t);
+    if (n.status != TruthTrajectories::Status::ok) {
+      status = n.status;
+      return std::nullopt;
+    }
+    status = TruthTrajectories::Status::ok;
+    return e.pose.to_body(n.pose.position);
+  };
+
+  // Methods in report order, each with its per-pair sorted pose times (for coverage).
+  std::map<std::string, MethodResult> methods;
+  std::map<std::string, std::map<PairKey, std::vector<double>>> pose_times;
+  for (const PoseRow& p : run.poses.rows) {
+    auto [it, fresh] = methods.try_emplace(p.method);
+    if (fresh) it->second.method = p.method;
+    MethodResult& m = it->second;
+    ++m.rows;
+    if (!p.has_position) ++m.without_position;
+    else pose_times[p.method][{p.ego, p.neighbour}].push_back(p.time_s);
+    if (p.ego == p.neighbour) {
+      ++m.unmatched;
+      ++out.unmatched_self;
+      continue;
+    }
+    TruthTrajectories::Status status;
+    const auto rel = true_relative(p.ego, p.neighbour, p.time_s, status);
+    if (!rel) {
+      ++m.unmatched;
+      if (status == TruthTrajectories::Status::outside_span) ++out.unmatched_outside_span;
+      else if (status == TruthTrajectories::Status::in_gap) ++out.unmatched_in_gap;
+      else ++out.unmatched_unknown_station;
+      continue;
+    }
+    MatchedPose mp;
+    mp.time_s = p.time_s;
+    mp.ego = p.ego;
+    mp.neighbour = p.neighbour;
+    mp.method = p.method;
+    mp.status = p.status;
+    mp.has_position = p.has_position;
+    mp.truth = *rel;
+    mp.true_range_m = rel->norm();
+    mp.in_active_zone = in_zone(*rel);
+    mp.crlb_m = p.crlb_m;
+    mp.candidate_correct = p.candidate_correct;
+    if (p.has_position) {
+      mp.estimate = Eigen::Vector2d(p.x_forward_m, p.y_left_m);
+      const Eigen::Vector2d e = mp.estimate - mp.truth;
+      mp.error_m = e.norm();
+      if (p.cov_xx) {
+        Eigen::Matrix2d c;
+        c << *p.cov_xx, *p.cov_xy, *p.cov_xy, *p.cov_yy;
+        const Eigen::LLT<Eigen::Matrix2d> llt(c);
+        // Only a positive-definite covariance has a NEES; a singular one says "no information".
+        if (llt.info() == Eigen::Success && c.determinant() > 0.0) mp.nees = e.dot(llt.solve(e));
+      }
+    }
+    out.matched.push_back(std::move(mp));
+  }
+  for (auto& [name, per_pair] : pose_times) {
+    (void)name;
+    for (auto& [pair, times] : per_pair) {
+      (void)pair;
+      std::sort(times.begin(), times.end());
+    }
+  }
+
+  // Link instants, deduplicated, with their zone membership from the truth.
+  std::vector<LinkInstant> links;
+  if (run.links) {
+    std::set<std::tuple<std::uint32_t, std::uint32_t, double>> seen;
+    for (const LinkRow& l : run.links->rows) {
+      if (!seen.emplace(l.ego, l.neighbour, l.time_s).second) continue;
+      TruthTrajectories::Status status;
+      const auto rel = l.ego == l.neighbour ? std::nullopt : true_relative(l.ego, l.neighbour, l.time_s, status);
+      if (!rel) ++out.link_instants_without_truth;
+      links.push_back({l.ego, l.neighbour, l.time_s, rel && in_zone(*rel)});
+    }
+    out.link_instants = links.size();
+    out.active_zone_link_instants =
+        static_cast<std::size_t>(std::count_if(links.begin(), links.end(), [](const LinkInstant& l) { return l.in_zone; }));
+  }
+
+  double max_range = 0.0;
+  for (const auto& mp : out.matched) max_range = std::max(max_range, mp.true_range_m);
+  const auto n_bins = static_cast<std::size_t>(std::floor(max_range / options.range_bin_m)) + 1;
+
+  for (auto& [name, m] : methods) {
+    std::vector<const MatchedPose*> all, zone;
+    std::vector<std::vector<double>> bin_errors(n_bins);
+    for (const auto& mp : out.matched) {
+      if (mp.method != name) continue;
+      all.push_back(&mp);
+      if (mp.in_active_zone) zone.push_back(&mp);
+      if (mp.has_position) {
+        const auto b = std::min(n_bins - 1, static_cast<std::size_t>(std::floor(mp.true_range_m / options.range_bin_m)));
+        bin_errors[b].push_back(mp.error_m);
+      }
+    }
+    m.all = subset_stats(all);
+    // Every valid row is an output of the method, matched or not.
+    std::size_t ambiguous = 0;
+    for (const PoseRow& p : run.poses.rows)
+      if (p.method == name && p.status == "ambiguous") ++ambiguous;
+    m.all.outputs = m.rows;
+    m.all.ambiguous_share = share(ambiguous, m.rows);
+    m.active_zone = subset_stats(zone);
+    for (std::size_t b = 0; b < n_bins; ++b)
+      m.by_range.push_back({options.range_bin_m * static_cast<double>(b), options.range_bin_m * static_cast<double>(b + 1),
+                            error_stats(bin_errors[b])});
+
+    if (run.links) {
+      std::size_t covered = 0, covered_zone = 0;
+      const auto& per_pair = pose_times[name];
+      for (const LinkInstant& l : links) {
+        const auto it = per_pair.find({l.ego, l.neighbour});
+        if (it == per_pair.end()) continue;
+        const auto& times = it->second;
+        // The nearest pose time to the link instant: the first at or after it, or the one before.
+        const auto after = std::lower_bound(times.begin(), times.end(), l.time_s);
+        bool hit = after != times.end() && *after - l.time_s <= options.coverage_window_s;
+        if (!hit && after != times.begin()) hit = l.time_s - *(after - 1) <= options.coverage_window_s;
+        if (hit) {
+          ++covered;
+          if (l.in_zone) ++covered_zone;
+        }
+      }
+      m.all.link_instants = *out.link_instants;
+      m.all.covered_link_instants = covered;
+      m.all.coverage = share(covered, *out.link_instants);
+      m.active_zone.link_instants = *out.active_zone_link_instants;
+      m.active_zone.covered_link_instants = covered_zone;
+      m.active_zone.coverage = share(covered_zone, *out.active_zone_link_instants);
+    }
+  }
+
+  for (auto& [name, m] : methods) out.methods.push_back(std::move(m));
+  std::stable_sort(out.methods.begin(), out.methods.end(), [](const MethodResult& a, const MethodResult& b) {
+    return method_rank(a.method) < method_rank(b.method);  // map order already sorts the rest by name
+  });
+
+  if (!out.top_view_ego) {
+    std::map<std::uint32_t, std::size_t> per_ego;
+    for (const auto& mp : out.matched)
+      if (mp.has_position) ++per_ego[mp.ego];
+    std::size_t best = 0;
+    for (const auto& [ego, n] : per_ego)
+      if (n > best) {  // strict: the lowest id wins a tie
+        best = n;
+        out.top_view_ego = ego;
+      }
+  }
+  return out;
+}
+
+Report evaluate(const std::vector<RunInput>& runs, const Options& options) {
+  options.validate();
+  Report report;
+  report.options = options;
+  std::set<std::pair<std::string, std::string>> seen;
+  for (const RunInput& r : runs) {
+    if (r.scenario.empty()) throw std::invalid_argument("evaluate: a run has an empty scenario name");
+    if (r.fleet.empty()) throw std::invalid_argument("evaluate: run '" + r.scenario + "' has an empty fleet name");
+    if (!seen.emplace(r.scenario, r.fleet).second)
+      throw std::invalid_argument("evaluate: scenario '" + r.scenario + "' with fleet '" + r.fleet + "' given twice");
+  }
+  for (const RunInput& r : runs) report.runs.push_back(evaluate_run(r, options));
+  return report;
+}
+
+}  // namespace v2vlp::evaluation

@@ -1,0 +1,220 @@
+#include "v2vlp/evaluation/report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "v2vlp/evaluation/plots.hpp"
+
+namespace v2vlp::evaluation {
+
+namespace {
+
+using Json = nlohmann::ordered_json;  // insertion order: the report's keys keep a stable order
+
+Json number(std::optional<double> v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+Json number(double v) { return number(std::optional<double>(v)); }
+Json count(std::optional<std::size_t> v) {
+  if (!v) return nullptr;
+  return *v;
+}
+
+Json stats_json(const SubsetStats& s, bool with_counts) {
+  Json j;
+  j["count"] = s.errors.count;
+  j["coverage"] = number(s.coverage);
+  j["median_m"] = number(s.errors.median_m);
+  j["p95_m"] = number(s.errors.p95_m);
+  j["rmse_m"] = number(s.errors.rmse_m);
+  j["mean_m"] = number(s.errors.mean_m);
+  j["max_m"] = number(s.errors.max_m);
+  j["ambiguous_share"] = number(s.ambiguous_share);
+  j["candidate_correct_share"] = number(s.candidate_correct_share);
+  j["crlb_m"] = number(s.crlb_m);
+  j["error_over_crlb"] = number(s.error_over_crlb);
+  j["nees_mean"] = number(s.nees_mean);
+  if (with_counts) j["outputs"] = s.outputs;
+  j["link_instants"] = count(s.link_instants);
+  j["covered_link_instants"] = count(s.covered_link_instants);
+  return j;
+}
+
+Json method_json(const MethodResult& m) {
+  Json j = stats_json(m.all, false);
+  j["outputs"] = m.rows;
+  j["without_position"] = m.without_position;
+  j["unmatched"] = m.unmatched;
+  Json bins = Json::array();
+  for (const RangeBin& b : m.by_range) {
+    Json jb;
+    jb["from_m"] = number(b.from_m);
+    jb["to_m"] = number(b.to_m);
+    jb["count"] = b.errors.count;
+    jb["median_m"] = number(b.errors.median_m);
+    jb["p95_m"] = number(b.errors.p95_m);
+    jb["rmse_m"] = number(b.errors.rmse_m);
+    bins.push_back(std::move(jb));
+  }
+  j["error_vs_range"] = std::move(bins);
+  j["active_zone"] = stats_json(m.active_zone, true);
+  return j;
+}
+
+Json inputs_json(const RunResult& r) {
+  Json j;
+  j["poses"] = r.poses_source;
+  j["truth"] = r.truth_source;
+  j["links"] = r.links_source.empty() ? Json(nullptr) : Json(r.links_source);
+  j["pose_rows"] = r.pose_rows;
+  j["truth_rows"] = r.truth_rows;
+  j["link_rows"] = r.links_source.empty() ? Json(nullptr) : Json(r.link_rows);
+  j["rejected_rows"] = r.rejected.size();
+  j["unmatched_poses"] = r.unmatched();
+  j["unmatched_outside_truth_span"] = r.unmatched_outside_span;
+  j["unmatched_in_truth_gap"] = r.unmatched_in_gap;
+  j["unmatched_unknown_station"] = r.unmatched_unknown_station;
+  j["unmatched_neighbour_is_ego"] = r.unmatched_self;
+  j["link_instants"] = count(r.link_instants);
+  j["active_zone_link_instants"] = count(r.active_zone_link_instants);
+  j["link_instants_without_truth"] = r.links_source.empty() ? Json(nullptr) : Json(r.link_instants_without_truth);
+  j["top_view_ego"] = r.top_view_ego ? Json(*r.top_view_ego) : Json(nullptr);
+  return j;
+}
+
+Json definitions_json(const Options& o) {
+  Json d;
+  d["error"] = "distance between the estimated and the true neighbour centre in the ego's body frame; truth "
+               "interpolated linearly in time (circularly in heading) for both vehicles at the pose's time";
+  d["count"] = "poses with a position that matched the truth, any status";
+  d["coverage"] = "share of link instants (ego, neighbour, time step with a visible LED->photodiode link, links.csv) "
+                  "with a pose of the method for that pair within +-coverage_window_s; null without links.csv";
+  d["percentile"] = "linear interpolation between order statistics (Hyndman-Fan 7, numpy default)";
+  d["rmse_m"] = "square root of the mean squared error";
+  d["error_vs_range"] = "statistics in bins of range_bin_m of the true range";
+  char zone[256];
+  std::snprintf(zone, sizeof zone,
+                "true neighbour centre within %g m of the ego centre and |y_left| <= %g m (%g lane widths of %g m)",
+                o.active_zone_range_m, o.active_zone_half_width_m(), o.active_zone_lanes, o.lane_width_m);
+  d["active_zone"] = zone;
+  d["ambiguous_share"] = "outputs with status ambiguous over all outputs of the method";
+  d["crlb_m"] = "median of the Cramer-Rao bound's position standard deviation (crlb_m column)";
+  d["error_over_crlb"] = "median of error / crlb_m";
+  d["candidate_correct_share"] = "share of outputs with candidate_correct = 1";
+  d["nees_mean"] = "mean of e^T C^-1 e over poses with a positive-definite covariance (2 when consistent)";
+  return d;
+}
+
+Json settings_json(const Options& o) {
+  Json s;
+  s["coverage_window_s"] = number(o.coverage_window_s);
+  s["lane_width_m"] = number(o.lane_width_m);
+  s["active_zone_lanes"] = number(o.active_zone_lanes);
+  s["active_zone_half_width_m"] = number(o.active_zone_half_width_m());
+  s["active_zone_range_m"] = number(o.active_zone_range_m);
+  s["range_bin_m"] = number(o.range_bin_m);
+  s["truth_max_gap_s"] = number(o.truth.max_gap_s);
+  s["truth_time_tolerance_s"] = number(o.truth.time_tolerance_s);
+  return s;
+}
+
+std::string cell(std::optional<double> v, int decimals) {
+  if (!v || !std::isfinite(*v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, *v);
+  return buf;
+}
+
+void write_file(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw std::runtime_error(p.string() + ": cannot write");
+}
+
+}  // namespace
+
+std::string report_json(const Report& report) {
+  Json j;
+  j["generator"] = "v2vlp eval";
+  j["definitions"] = definitions_json(report.options);
+  j["settings"] = settings_json(report.options);
+  Json scenarios = Json::object();
+  for (const RunResult& r : report.runs) {
+    Json methods = Json::object();
+    for (const MethodResult& m : r.methods) methods[m.method] = method_json(m);
+    Json run;
+    run["inputs"] = inputs_json(r);
+    run["methods"] = std::move(methods);
+    scenarios[r.scenario][r.fleet] = std::move(run);
+  }
+  j["scenarios"] = std::move(scenarios);
+  return j.dump(2) + "\n";
+}
+
+std::string run_table_markdown(const RunResult& r) {
+  std::ostringstream md;
+  md << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | ambiguous | CRLB [m] | error/CRLB | "
+        "candidate correct | zone count | zone coverage | zone median [m] | zone p95 [m] |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const MethodResult& m : r.methods) {
+    md << "| " << m.method << " | " << m.all.errors.count << " | " << cell(m.all.coverage, 3) << " | "
+       << cell(m.all.errors.median_m, 3) << " | " << cell(m.all.errors.p95_m, 3) << " | " << cell(m.all.errors.rmse_m, 3)
+       << " | " << cell(m.all.ambiguous_share, 3) << " | " << cell(m.all.crlb_m, 3) << " | "
+       << cell(m.all.error_over_crlb, 2) << " | " << cell(m.all.candidate_correct_share, 3) << " | "
+       << m.active_zone.errors.count << " | " << cell(m.active_zone.coverage, 3) << " | "
+       << cell(m.active_zone.errors.median_m, 3) << " | " << cell(m.active_zone.errors.p95_m, 3) << " |\n";
+  }
+  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – | – | 0 | – | – | – |\n";
+  return md.str();
+}
+
+std::string report_markdown(const Report& report) {
+  std::ostringstream md;
+  const Options& o = report.options;
+  md << "# v2vlp accuracy report\n\n"
+     << "Error: distance between the estimated and the true neighbour centre in the ego's body frame. "
+     << "Percentiles interpolate linearly between order statistics. Coverage: share of visible-link instants "
+     << "with a pose within ±" << o.coverage_window_s << " s (– without links.csv). Active zone: true range ≤ "
+     << o.active_zone_range_m << " m and |y| ≤ " << o.active_zone_half_width_m() << " m (" << o.active_zone_lanes
+     << " lanes of " << o.lane_width_m << " m). – means not available.\n";
+  for (const RunResult& r : report.runs) {
+    md << "\n## " << r.scenario << " / " << r.fleet << "\n\n" << run_table_markdown(r);
+    md << "\nInputs: " << r.pose_rows << " pose rows (" << r.poses_source << "), " << r.truth_rows << " truth rows ("
+       << r.truth_source << ")";
+    if (r.link_instants) md << ", " << *r.link_instants << " link instants (" << r.links_source << ")";
+    md << "; " << r.rejected.size() << " rows rejected; " << r.unmatched() << " poses without truth ("
+       << r.unmatched_outside_span << " outside its span, " << r.unmatched_in_gap << " in gaps, "
+       << r.unmatched_unknown_station << " unknown station, " << r.unmatched_self << " neighbour = ego).\n";
+  }
+  return md.str();
+}
+
+WrittenFiles write_report(const Report& report, const std::string& out_dir, bool plots) {
+  namespace fs = std::filesystem;
+  WrittenFiles w;
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw std::runtime_error(out_dir + ": cannot create directory: " + ec.message());
+  const fs::path out(out_dir);
+  w.report_json = (out / "report.json").string();
+  w.report_md = (out / "report.md").string();
+  write_file(w.report_json, report_json(report));
+  write_file(w.report_md, report_markdown(report));
+  if (plots) {
+    for (const RunResult& r : report.runs) {
+      const PlotFiles p = write_plots(r, report.options, (out / r.plot_dir).lexically_normal().string());
+      w.plots.insert(w.plots.end(), p.pngs.begin(), p.pngs.end());
+      w.warnings.insert(w.warnings.end(), p.warnings.begin(), p.warnings.end());
+    }
+  }
+  return w;
+}
+
+}  // namespace v2vlp::evaluation

@@ -1,0 +1,81 @@
+// `v2vlp eval` run as a user runs it: exit status, messages naming file, line and field,
+// the printed table and plot paths, and the files in --out.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "fixture.hpp"
+#include "v2vlp/evaluation/plots.hpp"
+#include "cli_support.hpp"
+
+namespace v2vlp::evaluation {
+namespace {
+
+using cli_test::run_cli;
+
+struct Files {
+  test::ScratchDir dir;
+  std::string poses, truth, links;
+  explicit Files(const std::string& extra_pose_rows = "") {
+    poses = dir.write("poses.csv", test::poses_csv(test::planned_poses()) + extra_pose_rows);
+    truth = dir.write("truth.csv", test::truth_csv());
+    links = dir.write("links.csv", test::links_csv());
+  }
+};
+
+TEST(EvalCli, PrintsTheTableAndPlotPathsAndWritesTheReport) {
+  Files f;
+  const std::string out = f.dir.path("out");
+  const auto r = run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--links", f.links, "--scenario", "known",
+                          "--fleet-name", "single", "--out", out, "--coverage-window", "0.08"});
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("## known / single"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| window | 13 | 0.550 | 0.070 | 0.580 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| gnss_diff | 4 | 0.200 | 2.500 | 3.850 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("report: " + out + "/report.json"), std::string::npos) << r.out;
+  // Unmatched poses are reported, not dropped silently.
+  EXPECT_NE(r.err.find("2 pose(s) without truth"), std::string::npos) << r.err;
+  std::ifstream in(out + "/report.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NEAR(j["scenarios"]["known"]["single"]["methods"]["window"]["coverage"].get<double>(), 0.55, 1e-12);
+  if (gnuplot_png_terminal().empty()) GTEST_SKIP() << "gnuplot not installed";
+  for (const char* png : {"error_cdf.png", "error_vs_range.png", "top_view.png"}) {
+    EXPECT_NE(r.out.find("plot:   " + out + "/" + png), std::string::npos) << png;
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + png)) << png;
+  }
+}
+
+TEST(EvalCli, RejectsMalformedRowsByFileLineAndFieldAndEvaluatesTheRest) {
+  Files f("0.5,1,2,abc,1,0,1,window,ok\n0.6,1,2,1,1,0,1,window,\n");
+  const auto r = run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--out", f.dir.path("out"), "--no-plots"});
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  // The fixture writes a header and 20 planned rows: the bad ones are lines 22 and 23.
+  EXPECT_NE(r.err.find(f.poses + ":22: field 'x_forward_m'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(f.poses + ":23: field 'status'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 row(s) rejected"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("| window | 13 |"), std::string::npos) << r.out;
+}
+
+TEST(EvalCli, ExitsWithTwoWhenAnInputCannotBeRead) {
+  Files f;
+  const auto missing = run_cli({"eval", "--poses", f.dir.path("nope.csv"), "--truth", f.truth, "--out", f.dir.path("o")});
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("nope.csv: cannot open"), std::string::npos) << missing.err;
+  const std::string bad = f.dir.write("bad_truth.csv", "time_s,station_id,east_m,north_m\n0,1,0,0\n");
+  const auto header = run_cli({"eval", "--poses", f.poses, "--truth", bad, "--out", f.dir.path("o")});
+  EXPECT_EQ(header.exit_status, 2);
+  EXPECT_NE(header.err.find("bad_truth.csv:1: field 'heading_deg'"), std::string::npos) << header.err;
+  EXPECT_EQ(run_cli({"eval", "--truth", f.truth}).exit_status, 2);
+  EXPECT_EQ(run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--range-bin", "0"}).exit_status, 2);
+}
+
+TEST(EvalCli, HelpDescribesTheInputsAndExitStatus) {
+  const auto r = run_cli({"eval", "--help"});
+  EXPECT_EQ(r.exit_status, 0);
+  EXPECT_NE(r.out.find("time_s,station_id,east_m,north_m,heading_deg"), std::string::npos);
+  EXPECT_NE(r.out.find("Exit status"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace v2vlp::evaluation
