@@ -13,7 +13,8 @@ ctest --test-dir "$here/build" --output-on-failure -j "$jobs" --timeout 600
 
 if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # Benchmarks are not tests; the sanitizer build skips them.
-  CMAKE_BUILD_TYPE=Debug "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
+  # RelWithDebInfo: the sanitizers catch the same faults, and the statistical tests stay fast.
+  CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
   echo "== tests (ASan + UBSan) =="
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900
