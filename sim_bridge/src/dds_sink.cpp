@@ -1,0 +1,62 @@
+#include "v2vlp/sim_bridge/dds_sink.hpp"
+
+#include "v2vlp/localization/angles.hpp"
+
+namespace v2vlp::sim_bridge {
+
+DdsSink::DdsSink(eprosima::fastdds::dds::DomainParticipant& participant)
+    : beacons_(participant), photodiodes_(participant), truth_(participant) {}
+
+void DdsSink::on_vehicle_appeared(const VehicleAppeared& e) { emitters_[e.station_id] = e.config.emitters; }
+
+void DdsSink::on_vehicle_disappeared(const VehicleDisappeared& e) {
+  // TODO(dds): dispose the station's Beacon instance once the publishers offer it.
+  emitters_.erase(e.station_id);
+}
+
+participants::BeaconData DdsSink::to_beacon_data(const Beacon& b, const std::vector<MountedEmitter>& emitters) {
+  participants::BeaconData d;
+  d.station_id = b.station_id;
+  d.time_s = b.time_s;
+  d.heading_deg = b.heading_deg;
+  d.heading_std_deg = b.heading_sigma_deg;
+  d.speed_mps = b.speed_mps;
+  d.yaw_rate_deg_s = rad_to_deg(b.yaw_rate_rad_s);  // CAM: positive turning left, as our yaw rate
+  if (b.displacement_valid) {
+    d.displacement_m = Eigen::Vector2d(b.disp_forward_m, b.disp_left_m);
+    d.displacement_std_m = b.disp_sigma_m;
+  }  // else the defaults: zero displacement, std < 0 = unavailable
+  d.length_m = b.length_m;
+  d.width_m = b.width_m;
+  d.emitters = emitters;
+  return d;
+}
+
+void DdsSink::on_beacon(const Beacon& b) {
+  const auto it = emitters_.find(b.station_id);
+  static const std::vector<MountedEmitter> none;
+  if (!beacons_.publish(to_beacon_data(b, it != emitters_.end() ? it->second : none))) ++rejected_.beacons;
+}
+
+void DdsSink::on_photodiode_sample(const PhotodiodeSample& s) {
+  participants::PhotodiodeData d;
+  d.rx_station_id = s.rx_station_id;
+  d.detector_id = s.detector_id;
+  d.tx_station_id = s.tx_station_id;
+  d.led_id = s.led_id;
+  d.time_s = s.time_s;
+  d.rss_w = s.rss_w;
+  if (!photodiodes_.publish(d)) ++rejected_.samples;
+}
+
+void DdsSink::on_ground_truth(const GroundTruth& g) {
+  participants::GroundTruthData d;
+  d.station_id = g.station_id;
+  d.time_s = g.time_s;
+  d.x_m = g.pose.position.x();
+  d.y_m = g.pose.position.y();
+  d.heading_deg = g.heading_deg;
+  if (!truth_.publish(d)) ++rejected_.truth;
+}
+
+}  // namespace v2vlp::sim_bridge

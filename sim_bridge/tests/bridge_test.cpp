@@ -1,0 +1,250 @@
+// The bridge's bookkeeping (lifecycle, beacons, sample timing, teleports) against a scripted
+// traffic source whose motion is known in closed form. Real SUMO runs are in tests/sumo.
+#include "v2vlp/sim_bridge/bridge.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+
+#include "v2vlp/localization/angles.hpp"
+#include "v2vlp/localization/channel.hpp"
+#include "v2vlp/sim_bridge/sumo_pose.hpp"
+
+namespace v2vlp::sim_bridge {
+namespace {
+
+constexpr double kStep = 0.05;
+constexpr double kLength = 4.5;
+
+// Vehicle centre poses as functions of time; the script reports them the way SUMO does
+// (front bumper, degrees clockwise from north). A vehicle is on the network while its
+// function returns a pose.
+struct ScriptedTraffic final : TrafficSimulation {
+  using Motion = std::function<std::optional<Pose2>(double t)>;
+  std::map<std::string, Motion> motions;
+  std::map<double, std::vector<std::string>> teleport_start, teleport_end, arrivals;  // by step time
+  SumoVersion v{20, "scripted", 1, 15, 0};
+  double t = 0.0;
+  std::set<std::string> on_net;
+
+  const SumoVersion& version() const override { return v; }
+  double step_length_s() const override { return kStep; }
+  double time_s() const override { return t; }
+  int min_expected_vehicles() override { return 1; }
+  double end_time_s() const override { return 1e9; }
+  VehicleDescription describe(const std::string& id) override { return {id, "car", "passenger", kLength, 1.8}; }
+
+  static std::vector<std::string> at(const std::map<double, std::vector<std::string>>& m, double t) {
+    for (const auto& [time, ids] : m)
+      if (std::abs(time - t) < 1e-9) return ids;
+    return {};
+  }
+  TrafficStep step() override {
+    t += kStep;
+    TrafficStep s;
+    s.time_s = t;
+    s.teleport_started = at(teleport_start, t);
+    s.teleport_ended = at(teleport_end, t);
+    s.arrived = at(arrivals, t);
+    std::set<std::string> now;
+    for (const auto& [id, motion] : motions) {
+      const auto pose = motion(t);
+      if (!pose) continue;
+      now.insert(id);
+      const Eigen::Vector2d front = centre_to_front_bumper(*pose, kLength);
+      s.vehicles.push_back({id, front.x(), front.y(), yaw_to_heading_deg(pose->yaw), 10.0});
+    }
+    for (const auto& id : now)
+      if (!on_net.count(id)) s.departed.push_back(id);
+    on_net = now;
+    return s;
+  }
+};
+
+struct Recorder : BridgeSink {
+  std::vector<std::string> log;  // event kinds in order
+  std::vector<VehicleAppeared> appeared;
+  std::vector<VehicleDisappeared> disappeared;
+  std::vector<Beacon> beacons;
+  std::vector<PhotodiodeSample> samples;
+  std::vector<GroundTruth> truth;
+  void on_vehicle_appeared(const VehicleAppeared& e) override { appeared.push_back(e); log.push_back("appeared"); }
+  void on_vehicle_disappeared(const VehicleDisappeared& e) override { disappeared.push_back(e); log.push_back("disappeared"); }
+  void on_beacon(const Beacon& b) override { beacons.push_back(b); }
+  void on_photodiode_sample(const PhotodiodeSample& s) override { samples.push_back(s); }
+  void on_ground_truth(const GroundTruth& g) override { truth.push_back(g); }
+};
+
+BridgeConfig noiseless() {
+  BridgeConfig c;
+  c.compass_white_sigma_deg = c.compass_bias_sigma_deg = 0.0;
+  c.odometry_speed_sigma_mps = c.odometry_accel_density = 0.0;
+  c.optics.noise = false;
+  return c;
+}
+
+ScriptedTraffic::Motion straight(double x0, double y0, double yaw, double speed, double from = 0.0, double until = 1e9) {
+  return [=](double t) -> std::optional<Pose2> {
+    if (t < from - 1e-9 || t > until + 1e-9) return std::nullopt;
+    Pose2 p;
+    p.yaw = yaw;
+    p.position = Eigen::Vector2d(x0, y0) + speed * t * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    return p;
+  };
+}
+
+// Rounding of the pose conversion and of the positions (~100 m): far below any noise model.
+constexpr double kExactM = 1e-9;
+
+TEST(Bridge, ReportsDisplacementsInThePreviousBeaconsBodyFrameOnACircle) {
+  ScriptedTraffic traffic;
+  const double r = 20.0, w = 0.5;  // 20 m radius, 0.5 rad/s: 10 m/s counter-clockwise
+  traffic.motions["c"] = [=](double t) -> std::optional<Pose2> {
+    Pose2 p;
+    p.position = {r * std::cos(w * t), r * std::sin(w * t)};
+    p.yaw = wrap_pi(w * t + kPi / 2);
+    return p;
+  };
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(20.0);  // more than a full turn: heading wraps through 0/360
+  ASSERT_EQ(rec.beacons.size(), 400u);
+  EXPECT_FALSE(rec.beacons[0].displacement_valid);
+  // By hand: over dt the car turns by w dt along the chord; in the previous body frame the
+  // displacement is (r sin(w dt), r (1 - cos(w dt))): forward and to the left.
+  const double a = w * kStep;
+  for (std::size_t i = 1; i < rec.beacons.size(); ++i) {
+    const Beacon& b = rec.beacons[i];
+    ASSERT_TRUE(b.displacement_valid);
+    EXPECT_NEAR(b.disp_forward_m, r * std::sin(a), kExactM);
+    EXPECT_NEAR(b.disp_left_m, r * (1.0 - std::cos(a)), kExactM);
+    EXPECT_NEAR(b.yaw_rate_rad_s, w, 1e-9);
+    const double true_heading = yaw_to_heading_deg(w * b.time_s + kPi / 2);
+    EXPECT_NEAR(angle_diff(deg_to_rad(b.heading_deg), deg_to_rad(true_heading)), 0.0, 1e-9) << b.time_s;
+  }
+}
+
+TEST(Bridge, NumbersStationsInOrderOfDepartureAndDisposesThemOnArrival) {
+  ScriptedTraffic traffic;
+  traffic.motions["b_late"] = straight(0.0, 0.0, 0.0, 10.0, 0.5, 1.0);
+  traffic.motions["a_early"] = straight(0.0, 10.0, 0.0, 10.0, 0.0, 2.0);
+  traffic.arrivals[1.05] = {"b_late"};
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(1.5);
+  ASSERT_EQ(rec.appeared.size(), 2u);
+  EXPECT_EQ(rec.appeared[0].description.sumo_id, "a_early");
+  EXPECT_EQ(rec.appeared[0].station_id, 1u);
+  EXPECT_EQ(rec.appeared[1].description.sumo_id, "b_late");
+  EXPECT_EQ(rec.appeared[1].station_id, 2u);
+  EXPECT_NEAR(rec.appeared[1].time_s, 0.5, 1e-9);
+  ASSERT_EQ(rec.disappeared.size(), 1u);
+  EXPECT_EQ(rec.disappeared[0].station_id, 2u);
+  EXPECT_EQ(rec.disappeared[0].reason, DisappearReason::arrived);
+  EXPECT_NEAR(rec.disappeared[0].time_s, 1.05, 1e-9);
+  for (const auto& b : rec.beacons)
+    if (b.station_id == 2) {
+      EXPECT_GE(b.time_s, 0.5 - 1e-9);
+      EXPECT_LE(b.time_s, 1.0 + 1e-9);
+    }
+  EXPECT_EQ(bridge.station_id("b_late"), 2u);  // the mapping outlives the vehicle
+  EXPECT_FALSE(bridge.station_id("nobody").has_value());
+}
+
+TEST(Bridge, DisposesAVehicleThatVanishesWithoutArriving) {
+  ScriptedTraffic traffic;
+  traffic.motions["gone"] = straight(0.0, 0.0, 0.0, 10.0, 0.0, 0.5);
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(1.0);
+  ASSERT_EQ(rec.disappeared.size(), 1u);
+  EXPECT_EQ(rec.disappeared[0].reason, DisappearReason::vanished);
+}
+
+TEST(Bridge, SkipsATeleportingVehicleAndRestartsItsOdometryAfterwards) {
+  ScriptedTraffic traffic;
+  auto road = straight(0.0, 0.0, 0.0, 10.0);
+  traffic.motions["t"] = [=](double t) -> std::optional<Pose2> {
+    if (t > 1.0 + 1e-9 && t < 2.0 - 1e-9) return std::nullopt;  // off the network
+    auto p = road(t);
+    if (t >= 2.0 - 1e-9) p->position.x() += 500.0;  // reappears far ahead
+    return p;
+  };
+  traffic.teleport_start[1.05] = {"t"};
+  traffic.teleport_end[2.0] = {"t"};
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(3.0);
+  EXPECT_TRUE(rec.disappeared.empty());
+  EXPECT_EQ(bridge.counters().teleports, 1u);
+  bool first_after = true;
+  for (const auto& b : rec.beacons) {
+    EXPECT_FALSE(b.time_s > 1.0 + 1e-9 && b.time_s < 2.0 - 1e-9) << "beacon while teleporting at " << b.time_s;
+    if (b.time_s >= 2.0 - 1e-9 && first_after) {
+      EXPECT_FALSE(b.displacement_valid) << "the jump is not motion";
+      first_after = false;
+    } else if (b.time_s > 0.0 + 1e-9 && b.time_s != rec.beacons.front().time_s) {
+      EXPECT_NEAR(b.disp_forward_m, 10.0 * kStep, kExactM) << b.time_s;
+    }
+  }
+  for (const auto& g : rec.truth) EXPECT_FALSE(g.time_s > 1.0 + 1e-9 && g.time_s < 2.0 - 1e-9);
+}
+
+TEST(Bridge, SamplesAt100HzBetweenStepsWithPosesInterpolated) {
+  ScriptedTraffic traffic;
+  // A follower 10 m behind its leader (gap 5.5 m), both at 10 m/s: the geometry is constant,
+  // so every interpolated sample must give the same power, equal to the channel model's.
+  traffic.motions["leader"] = straight(10.0, 0.0, 0.0, 10.0);
+  traffic.motions["follower"] = straight(0.0, 0.0, 0.0, 10.0);
+  const BridgeConfig cfg = noiseless();
+  Bridge bridge(traffic, cfg);
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(1.0);
+  const VehicleConfig leader = default_vehicle_config(FleetKind::single, {"leader", "car", "passenger", kLength, 1.8}, 1);
+  const VehicleConfig follower = default_vehicle_config(FleetKind::single, {"follower", "car", "passenger", kLength, 1.8}, 2);
+  const double expected = *Channel(leader.find_emitter(0)->emitter, follower.find_detector(0)->detector)
+                               .received_power(Eigen::Vector2d(10.0 - 2.25, -0.7), kPi, Eigen::Vector2d(2.25, 0.0), 0.0);
+  std::map<std::uint32_t, int> tail_light_samples;
+  double last_t = 0.0;
+  for (const auto& s : rec.samples) {
+    EXPECT_GE(s.time_s, last_t - 1e-12);
+    last_t = s.time_s;
+    EXPECT_NEAR(std::remainder(s.time_s, 0.01), 0.0, 1e-9);
+    if (s.rx_station_id == bridge.station_id("follower") && s.detector_id == 0 && s.led_id <= 1) {
+      EXPECT_NEAR(s.rss_w, expected, 1e-12 * expected) << s.time_s;
+      ++tail_light_samples[s.led_id];
+    }
+  }
+  // Both vehicles appear at 0.05 s: samples at 0.05, 0.06, ..., 1.00 (96 ticks) per tail light.
+  EXPECT_EQ(tail_light_samples[0], 96);
+  EXPECT_EQ(tail_light_samples[1], 96);
+}
+
+TEST(BridgeConfig, RejectsInvalidValuesNamingTheField) {
+  ScriptedTraffic traffic;
+  BridgeConfig c;
+  c.beacon_period_s = 0.0;
+  try {
+    Bridge b(traffic, c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("beacon_period_s"), std::string::npos) << e.what();
+  }
+  c = BridgeConfig{};
+  c.compass_white_sigma_deg = NAN;
+  EXPECT_THROW(Bridge(traffic, c), std::invalid_argument);
+  c = BridgeConfig{};
+  c.first_station_id = 0;
+  EXPECT_THROW(Bridge(traffic, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace v2vlp::sim_bridge

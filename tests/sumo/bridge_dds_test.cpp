@@ -1,0 +1,133 @@
+// The bridge publishing a few seconds of `highway` over real Fast DDS (two participants in
+// this process on a domain of their own): what a subscriber receives is what the bridge made.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <tuple>
+
+#include "test_domain.hpp"
+#include "v2vlp/localization/angles.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/subscribers.hpp"
+#include "v2vlp/sim_bridge/bridge.hpp"
+#include "v2vlp/sim_bridge/dds_sink.hpp"
+
+namespace v2vlp::sim_bridge {
+namespace {
+
+using namespace std::chrono_literals;
+// participants/tests take offsets 0..199 of the domain range; this binary the next ones.
+constexpr int kBinaryOffset = 200;
+// Discovery in one process (shared memory) takes well under a second; this only bounds a failure.
+constexpr auto kMatchTimeout = 10s;
+
+template <class F>
+bool wait_until(F done, std::chrono::steady_clock::duration timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(5ms);
+  }
+  return true;
+}
+
+struct Emitted : BridgeSink {
+  std::map<std::tuple<std::uint32_t, double>, Beacon> beacons;
+  std::map<std::tuple<std::uint32_t, double>, GroundTruth> truth;
+  std::size_t samples = 0;
+  void on_beacon(const Beacon& b) override { beacons[{b.station_id, b.time_s}] = b; }
+  void on_ground_truth(const GroundTruth& g) override { truth[{g.station_id, g.time_s}] = g; }
+  void on_photodiode_sample(const PhotodiodeSample&) override { ++samples; }
+};
+
+TEST(BridgeOverDds, PublishesBeaconsSamplesAndTruthThatASubscriberReceivesUnchanged) {
+  participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
+  const int domain = test::test_domain_id(kBinaryOffset);
+  participants::OwnedParticipant bridge_participant(domain), app_participant(domain);
+
+  std::mutex m;
+  std::vector<msg::Beacon> beacons;
+  std::vector<msg::GroundTruth> truth;
+  std::size_t samples = 0;
+  participants::BeaconSubscription beacon_sub(app_participant.get(), [&](const msg::Beacon& b) {
+    std::lock_guard<std::mutex> lock(m);
+    beacons.push_back(b);
+  });
+  participants::GroundTruthSubscription truth_sub(app_participant.get(), [&](const msg::GroundTruth& g) {
+    std::lock_guard<std::mutex> lock(m);
+    truth.push_back(g);
+  });
+  participants::PhotodiodeSubscription pd_sub(app_participant.get(), [&](const msg::PhotodiodeSample&) {
+    std::lock_guard<std::mutex> lock(m);
+    ++samples;
+  });
+
+  LibsumoOptions o;
+  o.sumocfg = std::string(V2VLP_SCENARIOS_DIR) + "/highway/highway.sumocfg";
+  auto sumo = make_libsumo_simulation(o);
+  Bridge bridge(*sumo, BridgeConfig{});
+  Emitted emitted;
+  DdsSink dds(bridge_participant.get());
+  bridge.add_sink(emitted);
+  bridge.add_sink(dds);
+  ASSERT_TRUE(wait_until([&] {
+    return beacon_sub.matched_writers() > 0 && truth_sub.matched_writers() > 0 && pd_sub.matched_writers() > 0;
+  }, kMatchTimeout));
+  // Beacons are BEST_EFFORT with a history of one per station: pace the bridge a little so
+  // that the reader's thread keeps up (the `bridge` command's --realtime does this for real).
+  while (bridge.time_s() < 8.0 - 1e-9) {
+    bridge.step();
+    std::this_thread::sleep_for(2ms);
+  }
+  wait_until([&] {
+    std::lock_guard<std::mutex> lock(m);
+    return beacons.size() >= emitted.beacons.size() && truth.size() >= emitted.truth.size();
+  }, 2s);
+  EXPECT_EQ(dds.rejected().beacons, 0u);
+  EXPECT_EQ(dds.rejected().truth, 0u);
+  // Photodiode samples are keyed per (rx, detector, tx, LED): hundreds of instances, which the
+  // writer profile must allow (Fast DDS's default resource limits allow 10).
+  EXPECT_EQ(dds.rejected().samples, 0u);
+  {
+    std::lock_guard<std::mutex> lock(m);
+    std::printf("photodiode samples: %zu made, %zu received; beacons: %zu made, %zu received\n", emitted.samples,
+                samples, emitted.beacons.size(), beacons.size());
+  }
+
+  std::lock_guard<std::mutex> lock(m);
+  ASSERT_FALSE(beacons.empty());
+  ASSERT_FALSE(truth.empty());
+  EXPECT_GT(samples, 0u);
+  // Most arrive (best effort); every one that arrives is exactly what the bridge made.
+  EXPECT_GE(beacons.size() * 2, emitted.beacons.size());
+  for (const msg::Beacon& b : beacons) {
+    const auto it = emitted.beacons.find({b.station_id(), b.time_s()});
+    ASSERT_NE(it, emitted.beacons.end()) << "station " << b.station_id() << " t=" << b.time_s();
+    const Beacon& e = it->second;
+    EXPECT_DOUBLE_EQ(b.heading_deg(), e.heading_deg);
+    EXPECT_DOUBLE_EQ(b.heading_std_deg(), e.heading_sigma_deg);
+    EXPECT_DOUBLE_EQ(b.speed_mps(), e.speed_mps);
+    EXPECT_DOUBLE_EQ(b.disp_forward_m(), e.displacement_valid ? e.disp_forward_m : 0.0);
+    EXPECT_EQ(b.disp_std_m() < 0.0, !e.displacement_valid);
+    EXPECT_DOUBLE_EQ(b.length_m(), 4.5);
+    ASSERT_EQ(b.emitters().size(), 4u);
+    EXPECT_NEAR(b.emitters()[0].boresight_deg(), 180.0, 1e-9);  // tail light
+    EXPECT_DOUBLE_EQ(b.emitters()[0].x_m(), -2.25);
+    EXPECT_DOUBLE_EQ(b.emitters()[2].power_w(), 2.0);           // headlight
+  }
+  for (const msg::GroundTruth& g : truth) {
+    const auto it = emitted.truth.find({g.station_id(), g.time_s()});
+    ASSERT_NE(it, emitted.truth.end());
+    EXPECT_DOUBLE_EQ(g.x_m(), it->second.pose.position.x());
+    EXPECT_DOUBLE_EQ(g.y_m(), it->second.pose.position.y());
+    EXPECT_DOUBLE_EQ(g.heading_deg(), it->second.heading_deg);
+  }
+}
+
+}  // namespace
+}  // namespace v2vlp::sim_bridge
