@@ -43,7 +43,8 @@ Options fixture_options() {
   return o;
 }
 
-const MethodResult& method(const RunResult& r, const std::string& name) {
+const MethodResult& method(const RunResult& r, const std::string& name) {  // a reference into r
+  // (a temporary RunResult would leave it dangling: keep the result in a variable)
   for (const auto& m : r.methods)
     if (m.method == name) return m;
   throw std::runtime_error("no method " + name);
@@ -193,7 +194,8 @@ TEST(Evaluate, ReportsBoundCandidateAndConsistencyWhenTheColumnsExist) {
   std::istringstream in(csv.str());
   run.poses = read_poses(in, "poses.csv");
   ASSERT_TRUE(run.poses.errors.empty());
-  const MethodResult& w = method(evaluate_run(run, fixture_options()), "window");
+  const RunResult result = evaluate_run(run, fixture_options());  // kept: method() refers into it
+  const MethodResult& w = method(result, "window");
   EXPECT_NEAR(*w.all.crlb_m, 0.0625, kRounding);           // median of 0.1 and 0.025
   EXPECT_NEAR(*w.all.error_over_crlb, 1.25, kRounding);    // median of 0.5 and 2
   EXPECT_NEAR(*w.all.candidate_correct_share, 0.5, kRounding);

@@ -68,7 +68,8 @@ TEST(Fleet, BoresightDegreesClockwiseBecomeCounterClockwiseYawOffsets) {
 }
 
 TEST(Fleet, OptionalFieldsTakeTheirDocumentedDefaults) {
-  const auto* v7 = parse(kTwoVehicles).find(7);
+  const auto fleet = parse(kTwoVehicles);  // kept: find() points into it
+  const auto* v7 = fleet.find(7);
   ASSERT_NE(v7, nullptr);
   EXPECT_EQ(v7->length_m, 4.5);
   EXPECT_EQ(v7->width_m, 1.8);
