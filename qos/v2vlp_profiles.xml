@@ -10,7 +10,7 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <!-- Shared memory between processes of one host (one vehicle's ECU), UDPv4 between hosts. -->
+      <!-- UDPv4 within and between hosts; shared memory as an option for one host (see below). -->
       <transport_descriptor>
         <transport_id>v2vlp_shm</transport_id>
         <type>SHM</type>
@@ -21,8 +21,26 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- Small deployments: simple (multicast) discovery. -->
+    <!--
+      Small deployments: simple (multicast) discovery, UDPv4 only (loopback within a host).
+      Not shared memory by default: with Fast DDS 2.9 a process that is killed (SIGKILL, a crash)
+      leaves its shared-memory port behind, and the restarted process that takes the same
+      participant id may receive nothing for seconds (Fast DDS PR #4728, not in 2.9.1). A
+      localizer must come back within a second after a crash, so the default trades the shared
+      memory's lower latency for that.
+    -->
     <participant profile_name="v2vlp_participant" is_default_profile="true">
+      <rtps>
+        <name>v2vlp</name>
+        <userTransports>
+          <transport_id>v2vlp_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Shared memory + UDPv4, for processes of one host that are not expected to crash. -->
+    <participant profile_name="v2vlp_participant_shm">
       <rtps>
         <name>v2vlp</name>
         <userTransports>
@@ -45,7 +63,6 @@
       <rtps>
         <name>v2vlp</name>
         <userTransports>
-          <transport_id>v2vlp_shm</transport_id>
           <transport_id>v2vlp_udpv4</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
