@@ -1,4 +1,5 @@
 // v2vlp localizer: one vehicle's LocalizationService on its own participant, until interrupted.
+#include <algorithm>
 #include <atomic>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -25,7 +26,9 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
   os << "v2vlp localizer " << station << ": beacons " << s.input.beacons_accepted << "/" << s.input.beacons_received
      << ", samples matched " << s.input.samples_matched << "/" << s.input.samples_received << ", poses published "
      << s.poses_published << " (unpaired " << s.estimator.unpaired << ", moved " << s.estimator.moved
-     << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << ")";
+     << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << "; window fits "
+     << s.estimator.fits << ", ambiguous " << s.estimator.ambiguous << ", poor fit " << s.estimator.poor_fit
+     << ", not converged " << s.estimator.not_converged << ", too few readings " << s.estimator.too_few_readings << ")";
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r)
     if (s.input.rejected[r]) os << ", " << vp::to_string(static_cast<vp::RejectReason>(r)) << " " << s.input.rejected[r];
   os << "\n";
@@ -36,6 +39,7 @@ int run_localizer(int argc, char** argv) {
   std::uint32_t station_id = 0;
   int domain = 0;
   double stats_interval = 0.0, min_rotation_deg = 0.0, max_gap = 0.0;
+  std::string estimators;
   vp::LocalizationServiceOptions options;
   po::options_description opts(
       "v2vlp localizer --fleet FLEET.json --station-id ID [options]\n"
@@ -51,6 +55,9 @@ int run_localizer(int argc, char** argv) {
        "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)")
       ("min-rotation-deg", po::value(&min_rotation_deg)->default_value(v2vlp::rad_to_deg(options.two_sample.min_rotation_rad)),
        "smallest boresight rotation that makes a pair informative [deg]")
+      ("estimators", po::value(&estimators)->default_value("two_sample,window"),
+       "comma-separated estimators whose poses are published side by side: two_sample (the seed's "
+       "rotation solvers), window (windowed least squares: methods window and snapshot)")
       ("max-beacon-gap", po::value(&max_gap)->default_value(options.matcher.max_beacon_gap_s),
        "widest beacon bracket interpolated across [s]")
       ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)");
@@ -65,6 +72,15 @@ int run_localizer(int argc, char** argv) {
   if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
   options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
   options.matcher.max_beacon_gap_s = max_gap;
+  options.estimators.clear();
+  for (std::size_t begin = 0; begin <= estimators.size();) {
+    const std::size_t end = std::min(estimators.find(',', begin), estimators.size());
+    const std::string name = estimators.substr(begin, end - begin);
+    if (name != "two_sample" && name != "window")
+      throw std::invalid_argument("--estimators: unknown estimator \"" + name + "\" (known: two_sample, window)");
+    options.estimators.push_back(name);
+    begin = end + 1;
+  }
 
   const auto fleet = v2vlp::io::read_fleet_file(fleet_file);
   const v2vlp::VehicleConfig* ego = fleet.find(station_id);

@@ -50,13 +50,25 @@ class LocalizationService::Listener : public dds::DataReaderListener {
 };
 
 namespace {
-std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& options) {
+std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& options, const VehicleConfig& ego) {
   if (options.make_estimator) {
     auto e = options.make_estimator();
     if (!e) throw std::invalid_argument("LocalizationServiceOptions.make_estimator returned no estimator");
     return e;
   }
-  return std::make_unique<TwoSampleEstimator>(options.two_sample);
+  std::vector<std::unique_ptr<PoseEstimator>> list;
+  for (const auto& name : options.estimators) {
+    if (name == "two_sample")
+      list.push_back(std::make_unique<TwoSampleEstimator>(options.two_sample));
+    else if (name == "window")
+      list.push_back(std::make_unique<WindowPoseEstimator>(ego, options.window));
+    else
+      throw std::invalid_argument("LocalizationServiceOptions.estimators: unknown estimator \"" + name +
+                                  "\" (known: two_sample, window)");
+  }
+  if (list.empty()) throw std::invalid_argument("LocalizationServiceOptions.estimators is empty");
+  if (list.size() == 1) return std::move(list.front());
+  return std::make_unique<CompositeEstimator>(std::move(list));
 }
 
 dds::DataReaderQos reader_qos(dds::Subscriber& subscriber, const std::string& profile, const std::string& what) {
@@ -74,7 +86,7 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
     : station_id_(ego.station_id),
       log_(options.log),
       matcher_(ego, options.matcher, options.log),
-      estimator_(make_estimator(options)),
+      estimator_(make_estimator(options, ego)),
       topics_(Topics::attach(participant)),
       participant_(participant) {
   try {

@@ -3,6 +3,7 @@
 add_executable(v2vlp_participants_tests
   frame_matcher_test.cpp
   estimator_test.cpp
+  window_pose_estimator_test.cpp
   replay_log_test.cpp
   service_test.cpp
 )

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
@@ -29,6 +30,10 @@ using namespace std::chrono_literals;
 constexpr int kBinaryOffset = 0;
 // Same bound as the estimator test: noiseless readings, exact headings.
 constexpr double kPoseTolerance = 1e-6;
+// The windowed estimator ("window", "snapshot") smooths the headings over its window by a
+// quadratic, which rounds off this rig's abrupt turn starts: its poses are checked against their
+// own covariance (position error within 3 standard deviations), not against the closed forms'.
+constexpr double kWindowSigmas = 3.0;
 // Discovery between two participants of one process (shared memory) takes well under a second;
 // 10 s only bounds a failure.
 constexpr auto kMatchTimeout = 10s;
@@ -151,8 +156,15 @@ TEST_F(ServiceTest, PublishesCorrectRelativePosesFromBeaconsAndSamplesOverDds) {
     EXPECT_EQ(p.ego_station_id(), 1u);
     EXPECT_EQ(p.neighbour_station_id(), 2u);
     if (p.status() != "ok") continue;
-    ++ok;
     const auto truth = s.truth(1, 2, p.time_s());
+    if (p.method() == "window" || p.method() == "snapshot") {
+      ASSERT_TRUE(p.covariance_available()) << p.method();
+      EXPECT_LE((Eigen::Vector2d(p.x_forward_m(), p.y_left_m()) - truth.position_body).norm(),
+                kWindowSigmas * std::sqrt(p.covariance()[0] + p.covariance()[3]))
+          << p.method() << " t=" << p.time_s();
+      continue;
+    }
+    ++ok;
     EXPECT_NEAR((Eigen::Vector2d(p.x_forward_m(), p.y_left_m()) - truth.position_body).norm(), 0.0, kPoseTolerance);
     EXPECT_NEAR(p.range_m(), truth.position_body.norm(), kPoseTolerance);
   }

@@ -166,7 +166,9 @@ class PipelineTest : public ::testing::Test {
   std::map<std::pair<std::uint32_t, std::string>, int> check_against_truth(const std::vector<Row>& rows) const {
     std::map<std::pair<std::uint32_t, std::string>, int> checked;
     for (const auto& row : rows) {
-      if (row.status != "ok") continue;
+      // The window estimator's poses carry a covariance the CSV lacks; they are checked against it
+      // in participants/tests (service_test): the closed forms' 1e-6 m is not theirs.
+      if (row.status != "ok" || row.method == "window" || row.method == "snapshot") continue;
       const auto truth = scenario_.truth(row.ego, row.neighbour, row.time_s);
       EXPECT_NEAR((row.position - truth.position_body).norm(), 0.0, kPoseTolerance)
           << "ego " << row.ego << " t=" << row.time_s << " " << row.method;

@@ -1,7 +1,7 @@
 #pragma once
 // The estimator seam of LocalizationService, free of DDS: matched samples in, relative poses out.
-// TwoSampleEstimator (the seed's two-sample solvers) is the one now; a windowed least-squares
-// estimator implements the same interface.
+// TwoSampleEstimator (the seed's two-sample solvers) here; the windowed least-squares estimator
+// (WindowPoseEstimator) and CompositeEstimator in window_pose_estimator.hpp.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -43,6 +43,16 @@ struct EstimatorStats {
   std::uint64_t degenerate = 0;       // solver statuses other than ok
   std::uint64_t no_solution = 0;
   std::uint64_t invalid = 0;
+  // Windowed estimator (WindowPoseEstimator): fits attempted ("window" and "snapshot"), and the
+  // outcomes that published nothing or published an ambiguous pose. `solved` counts its poses,
+  // `degenerate` its degenerate fits, `invalid` its non-finite samples.
+  std::uint64_t fits = 0;
+  std::uint64_t ambiguous = 0;         // published with status "ambiguous"
+  std::uint64_t not_converged = 0;
+  std::uint64_t no_observations = 0;   // no usable reading in the window
+  std::uint64_t too_few_readings = 0;  // window below min_window_readings: not fitted
+  std::uint64_t poor_fit = 0;          // chi-square per degree of freedom above the limit
+  std::uint64_t stale = 0;             // older than the newest instant of its neighbour
 };
 
 class PoseEstimator {

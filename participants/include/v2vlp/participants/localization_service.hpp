@@ -2,7 +2,8 @@
 // The localization service an in-vehicle application attaches to its own DomainParticipant:
 // subscribes to every station's beacons (the neighbours' and this vehicle's own, for its heading)
 // and to this vehicle's photodiode samples, matches them (FrameMatcher), feeds the estimator
-// (PoseEstimator; TwoSampleEstimator by default) and publishes "v2vlp/relative_pose".
+// (PoseEstimator; by default the two-sample solvers and the windowed estimator side by side) and
+// publishes "v2vlp/relative_pose".
 //
 //   auto* participant = DomainParticipantFactory::get_instance()->create_participant(...);  // the app's
 //   v2vlp::participants::load_profiles();                     // the v2vlp QoS profiles
@@ -18,11 +19,13 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "v2vlp/participants/estimator.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
 #include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/publishers.hpp"
+#include "v2vlp/participants/window_pose_estimator.hpp"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -36,7 +39,12 @@ namespace v2vlp::participants {
 struct LocalizationServiceOptions {
   FrameMatcherOptions matcher;
   TwoSampleEstimatorOptions two_sample;
-  // The estimator behind the service; empty: a TwoSampleEstimator with `two_sample`.
+  WindowPoseEstimatorOptions window;
+  // The estimators behind the service, by name: "two_sample" (TwoSampleEstimator with
+  // `two_sample`) and "window" (WindowPoseEstimator with `window`: the "window" and "snapshot"
+  // methods). Each sample goes to all of them; their poses are published side by side.
+  std::vector<std::string> estimators = {"two_sample", "window"};
+  // A custom estimator instead of `estimators`, when set.
   std::function<std::unique_ptr<PoseEstimator>()> make_estimator;
   std::string beacon_reader_profile = profile::beacon_reader;
   std::string photodiode_reader_profile = profile::photodiode_reader;

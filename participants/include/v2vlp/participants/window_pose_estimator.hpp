@@ -1,0 +1,155 @@
+#pragma once
+// The windowed least-squares estimator (v2vlp::WindowEstimator) behind the PoseEstimator seam,
+// free of DDS: matched samples in, "window" and "snapshot" poses out.
+//
+// Per neighbour station it keeps the last window_s of readings and, per distinct sample time (an
+// "instant"), both vehicles' yaw and odometry as the frame matcher interpolated them. From these
+// it rebuilds both vehicles' motion as pseudo-beacons (one per instant: the measured yaw, and the
+// odometry displacement since the previous instant in that instant's body frame) and fits every
+// reading of the window at the newest instant's time. The window is cut where either vehicle's
+// odometry segment changes (the matcher restarted the chain: positions do not compare across).
+//
+// An instant is complete when a reading of a later instant arrives (the matcher emits in time
+// order per neighbour), so the estimate for an instant comes with the first sample after it.
+// Every update_period_s of sample time per neighbour it estimates:
+//   - "window": all readings of the window; warm started from the previous estimate carried to
+//     the new reference time by the odometry, else (or when that fit is poor) the estimator's
+//     default fan of starts; heading prior from the compasses at the reference time corrected by
+//     a per-neighbour RelativeHeadingBias, which learns from each window.
+//   - "snapshot": the newest instant alone, when it holds >= min_snapshot_readings readings of the
+//     neighbour (a light cluster of seed 002, a multi-face receiver of seed 004).
+// A pose is published when the status is ok or ambiguous and the fit explains the readings
+// (chi-square per degree of freedom <= max_chi2_per_dof); every other outcome is counted.
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "v2vlp/localization/heading_bias.hpp"
+#include "v2vlp/localization/noise.hpp"
+#include "v2vlp/localization/trajectory.hpp"
+#include "v2vlp/localization/vehicle.hpp"
+#include "v2vlp/localization/window_estimator.hpp"
+#include "v2vlp/participants/estimator.hpp"
+
+namespace v2vlp::participants {
+
+struct WindowPoseEstimatorOptions {
+  // Readings of the last window_s seconds (by sample time) are fitted together. 1 s at 100 Hz:
+  // enough change of geometry on a road to separate range from bearing (issue 6's default).
+  double window_s = 1.0;
+  // One estimate per neighbour per this much sample time: 10 Hz, the beacon rate.
+  double update_period_s = 0.1;
+  // A window with fewer readings is not fitted (counted as too_few_readings): with one light and
+  // one photodiode, three unknowns need several instants of changing geometry.
+  int min_window_readings = 10;
+  // The snapshot runs on an instant with at least this many readings of the neighbour: three
+  // unknowns (x, y, relative heading); the compass prior makes it overdetermined by one.
+  int min_snapshot_readings = 3;
+  bool snapshot = true;  // also publish "snapshot" poses
+  // The receiver noise that weights the readings: shot + thermal at night (51 uA background),
+  // 0.5 A/W photodiodes, 10 MHz bandwidth, each RSS averaged over 12 preamble symbols (issue 6's
+  // default sensors).
+  ShotThermalParams receiver_noise = default_receiver_noise();
+  // White noise of one compass reading [rad] (0.5 deg). The relative heading of two vehicles
+  // carries two of them: the prior's white part is sqrt(2) x this (the smoothing over the window
+  // reduces it further, which the prior ignores: conservative).
+  double compass_white_sigma_rad = 0.008726646259971648;  // 0.5 deg
+  // Spread of the relative compass bias before any light [rad]: two vehicles' constant biases of
+  // 0.5 deg each, sqrt(2) x 0.5 deg.
+  double heading_bias_prior_sigma_rad = 0.012341341494884351;  // sqrt(2) * 0.5 deg
+  // The previous estimate of a neighbour warm-starts the next window when it is at most this old
+  // (and inside the new window, so that the odometry can carry it to the new reference time).
+  double warm_start_max_age_s = 0.5;
+  // A fit whose chi-square per degree of freedom exceeds this does not explain the readings
+  // (a wrong basin, or motion the odometry did not capture): a warm fit this poor is redone from
+  // the default fan, and a final fit this poor is not published (poor_fit). With correct weights
+  // the statistic is ~1 +- sqrt(2/dof); 4 is far outside that for any window of >= 10 readings.
+  double max_chi2_per_dof = 4.0;
+  // Memory bound per neighbour: the oldest instants beyond this are dropped (100 Hz x 1 s with
+  // a wide margin for faster sensors).
+  int max_instants = 1000;
+  // Polynomial that smooths each vehicle's compass headings over the window.
+  LocalTrajectory::Options trajectory;
+  WindowEstimator::Options solver;
+
+  static ShotThermalParams default_receiver_noise() {
+    ShotThermalParams p = ShotThermalParams::night();
+    p.responsivity_a_per_w = 0.5;
+    p.bandwidth_hz = 10e6;
+    p.averaged_symbols = 12;
+    return p;
+  }
+};
+
+class WindowPoseEstimator final : public PoseEstimator {
+ public:
+  // ego: the receiving vehicle (its photodiodes). Throws std::invalid_argument naming the field
+  // on invalid options or an ego without valid photodiodes.
+  explicit WindowPoseEstimator(const VehicleConfig& ego, WindowPoseEstimatorOptions options = {});
+  std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
+  EstimatorStats stats() const override { return stats_; }
+  const WindowPoseEstimatorOptions& options() const { return options_; }
+  // Neighbours currently tracked (diagnostics and tests).
+  std::vector<std::uint32_t> neighbours() const;
+  // The learned relative compass bias of a neighbour [rad] (nullopt when not tracked).
+  std::optional<double> heading_bias_rad(std::uint32_t neighbour) const;
+
+ private:
+  struct Instant {
+    double time_s;
+    double rx_yaw, tx_yaw;
+    Eigen::Vector2d rx_odometry, tx_odometry;
+    std::uint64_t rx_segment, tx_segment;
+    std::vector<RssObservation> readings;
+  };
+  struct Previous {
+    double time_s;
+    RelativeState state;
+    std::vector<RelativeState> alternatives;
+  };
+  struct Neighbour {
+    std::uint32_t ego_station_id = 0;
+    std::deque<Instant> instants;
+    VehicleConfig config;  // emitters as last seen in the matched samples
+    double last_update_s = -1e300;
+    std::optional<Previous> previous;
+    RelativeHeadingBias bias;
+    explicit Neighbour(const RelativeHeadingBias& b) : bias(b) {}
+  };
+
+  void update(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
+  void estimate_window(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
+  void estimate_snapshot(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
+  // Publishes an acceptable result (true) or counts why not (false).
+  bool accept(const WindowEstimator::Result& r, const char* method, double t, std::uint32_t ego, std::uint32_t neighbour,
+              std::vector<RelativePoseEstimate>& out);
+  void forget_old_neighbours(double newest_time_s);
+
+  VehicleConfig ego_;
+  WindowPoseEstimatorOptions options_;
+  WindowEstimator solver_;
+  EstimatorStats stats_;
+  std::map<std::uint32_t, Neighbour> neighbours_;
+  double newest_time_s_ = -1e300;
+};
+
+// Several estimators behind one seam: every sample goes to each, their poses are concatenated
+// (in the order of the list). stats(): samples counted once, every other counter summed.
+class CompositeEstimator final : public PoseEstimator {
+ public:
+  // Throws std::invalid_argument when the list is empty or holds a null estimator.
+  explicit CompositeEstimator(std::vector<std::unique_ptr<PoseEstimator>> estimators);
+  std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
+  EstimatorStats stats() const override;
+
+ private:
+  std::vector<std::unique_ptr<PoseEstimator>> estimators_;
+  std::uint64_t samples_ = 0;
+};
+
+}  // namespace v2vlp::participants

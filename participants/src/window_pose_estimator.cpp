@@ -1,0 +1,304 @@
+#include "v2vlp/participants/window_pose_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "v2vlp/localization/angles.hpp"
+
+namespace v2vlp::participants {
+
+namespace {
+
+// Sample times are sums of periods: compare them with a margin far below any sensor period.
+constexpr double kTimeEpsilon = 1e-9;
+// The update period is met when at most this much short of it (10 us): a period of 0.1 s built
+// from ten 0.01 s steps may land a few ulps below 0.1.
+constexpr double kPeriodSlack = 1e-5;
+
+const WindowPoseEstimatorOptions& validated(const WindowPoseEstimatorOptions& o) {
+  auto positive = [](double v, const char* field) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw std::invalid_argument(std::string("WindowPoseEstimatorOptions.") + field + " must be finite and > 0");
+  };
+  positive(o.window_s, "window_s");
+  positive(o.update_period_s, "update_period_s");
+  positive(o.compass_white_sigma_rad, "compass_white_sigma_rad");
+  positive(o.heading_bias_prior_sigma_rad, "heading_bias_prior_sigma_rad");
+  positive(o.max_chi2_per_dof, "max_chi2_per_dof");
+  if (!(std::isfinite(o.warm_start_max_age_s) && o.warm_start_max_age_s >= 0.0))
+    throw std::invalid_argument("WindowPoseEstimatorOptions.warm_start_max_age_s must be finite and >= 0");
+  if (o.min_window_readings < 1) throw std::invalid_argument("WindowPoseEstimatorOptions.min_window_readings must be >= 1");
+  // Three unknowns: fewer readings than that cannot fix a snapshot even with the compass prior.
+  if (o.min_snapshot_readings < 2)
+    throw std::invalid_argument("WindowPoseEstimatorOptions.min_snapshot_readings must be >= 2");
+  if (o.max_instants < 2) throw std::invalid_argument("WindowPoseEstimatorOptions.max_instants must be >= 2");
+  o.receiver_noise.validate();
+  return o;
+}
+
+Eigen::Matrix2d rot(double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return (Eigen::Matrix2d() << c, -s, s, c).finished();
+}
+
+// The neighbour's pose known at t_prev (in the ego frame at t_prev) carried to the reference time
+// of the trajectories: ego and neighbour poses at t_prev relative to their poses at t_ref.
+RelativeState carry(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
+                    const LocalTrajectory& neighbour) {
+  const Pose2 e = ego.relative_pose(t_prev), n = neighbour.relative_pose(t_prev);
+  const Eigen::Vector2d position = e.to_world(at_prev.position);  // neighbour at t_prev, ego frame at t_ref
+  RelativeState s;
+  s.heading = wrap_pi(e.yaw + at_prev.heading - n.yaw);
+  s.position = position - rot(s.heading) * n.position;
+  return s;
+}
+
+bool fits_well(const WindowEstimator::Result& r, double max_chi2_per_dof) {
+  return r.degrees_of_freedom <= 0 || r.chi2 <= max_chi2_per_dof * r.degrees_of_freedom;
+}
+
+bool usable(const WindowEstimator::Result& r) {
+  return r.status == WindowEstimator::Status::ok || r.status == WindowEstimator::Status::ambiguous;
+}
+
+}  // namespace
+
+WindowPoseEstimator::WindowPoseEstimator(const VehicleConfig& ego, WindowPoseEstimatorOptions options)
+    : ego_(ego), options_(validated(options)), solver_(ego, options_.receiver_noise, options_.solver) {}
+
+std::vector<std::uint32_t> WindowPoseEstimator::neighbours() const {
+  std::vector<std::uint32_t> ids;
+  for (const auto& [id, n] : neighbours_) ids.push_back(id);
+  return ids;
+}
+
+std::optional<double> WindowPoseEstimator::heading_bias_rad(std::uint32_t neighbour) const {
+  const auto it = neighbours_.find(neighbour);
+  if (it == neighbours_.end()) return std::nullopt;
+  return it->second.bias.bias_rad();
+}
+
+void WindowPoseEstimator::forget_old_neighbours(double newest) {
+  // A neighbour not heard for a whole window has nothing left to fit: its state goes (bounded
+  // memory; a neighbour that comes back starts afresh).
+  for (auto it = neighbours_.begin(); it != neighbours_.end();) {
+    if (it->second.instants.empty() || it->second.instants.back().time_s < newest - options_.window_s - kTimeEpsilon)
+      it = neighbours_.erase(it);
+    else
+      ++it;
+  }
+}
+
+std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& s) {
+  ++stats_.samples;
+  std::vector<RelativePoseEstimate> out;
+  if (!(std::isfinite(s.time_s) && std::isfinite(s.rss_w) && std::isfinite(s.rx_yaw) && std::isfinite(s.tx_yaw) &&
+        s.rx_odometry.allFinite() && s.tx_odometry.allFinite())) {
+    ++stats_.invalid;
+    return out;
+  }
+  if (s.time_s > newest_time_s_) {
+    newest_time_s_ = s.time_s;
+    forget_old_neighbours(newest_time_s_);
+  }
+  auto it = neighbours_.find(s.tx_station_id);
+  if (it == neighbours_.end())
+    it = neighbours_
+             .emplace(s.tx_station_id,
+                      Neighbour(RelativeHeadingBias(options_.heading_bias_prior_sigma_rad, options_.window_s)))
+             .first;
+  Neighbour& n = it->second;
+  if (!n.instants.empty() && s.time_s < n.instants.back().time_s - kTimeEpsilon) {
+    ++stats_.stale;  // that instant was complete and has been estimated already
+    return out;
+  }
+  n.ego_station_id = s.rx_station_id;
+  n.config.station_id = s.tx_station_id;
+  // The neighbour's latest beacon describes its LED: keep the newest description of each.
+  auto e = std::find_if(n.config.emitters.begin(), n.config.emitters.end(),
+                        [&](const MountedEmitter& m) { return m.led_id == s.led_id; });
+  if (e == n.config.emitters.end()) n.config.emitters.push_back(s.emitter);
+  else *e = s.emitter;
+
+  if (n.instants.empty() || s.time_s > n.instants.back().time_s + kTimeEpsilon) {
+    // The previous instant is complete: estimate at it, then open the new one.
+    if (!n.instants.empty()) update(s.tx_station_id, n, out);
+    n.instants.push_back(Instant{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
+                                 s.tx_segment, {}});
+    while (n.instants.front().time_s < s.time_s - options_.window_s - kTimeEpsilon ||
+           n.instants.size() > static_cast<std::size_t>(options_.max_instants))
+      n.instants.pop_front();
+  }
+  n.instants.back().readings.push_back({n.instants.back().time_s, s.detector_id, s.led_id, s.rss_w});
+  return out;
+}
+
+void WindowPoseEstimator::update(std::uint32_t id, Neighbour& n, std::vector<RelativePoseEstimate>& out) {
+  const double t_ref = n.instants.back().time_s;
+  if (t_ref - n.last_update_s < options_.update_period_s - kPeriodSlack) return;
+  n.last_update_s = t_ref;
+  estimate_window(id, n, out);
+  if (options_.snapshot) estimate_snapshot(id, n, out);
+}
+
+bool WindowPoseEstimator::accept(const WindowEstimator::Result& r, const char* method, double t, std::uint32_t ego,
+                                 std::uint32_t neighbour, std::vector<RelativePoseEstimate>& out) {
+  switch (r.status) {
+    case WindowEstimator::Status::ok:
+    case WindowEstimator::Status::ambiguous: break;
+    case WindowEstimator::Status::degenerate: ++stats_.degenerate; return false;
+    case WindowEstimator::Status::not_converged: ++stats_.not_converged; return false;
+    case WindowEstimator::Status::no_observations: ++stats_.no_observations; return false;
+  }
+  if (!fits_well(r, options_.max_chi2_per_dof)) {
+    ++stats_.poor_fit;
+    return false;
+  }
+  RelativePoseEstimate e;
+  e.time_s = t;
+  e.ego_station_id = ego;
+  e.neighbour_station_id = neighbour;
+  e.position_body = r.state.position;
+  e.relative_yaw = wrap_pi(r.state.heading);
+  e.covariance = r.covariance.topLeftCorner<2, 2>();
+  e.method = method;
+  e.candidates = 1 + static_cast<int>(r.alternatives.size());
+  e.status = r.status == WindowEstimator::Status::ok ? "ok" : "ambiguous";
+  if (r.status == WindowEstimator::Status::ambiguous) ++stats_.ambiguous;
+  ++stats_.solved;
+  out.push_back(std::move(e));
+  return true;
+}
+
+void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::vector<RelativePoseEstimate>& out) {
+  const Instant& ref = n.instants.back();
+  const double t_ref = ref.time_s;
+  // Back from the reference instant while both odometry chains continue and inside the window.
+  std::size_t first = n.instants.size() - 1;
+  const bool chained = ref.rx_segment != 0 && ref.tx_segment != 0;
+  while (chained && first > 0) {
+    const Instant& p = n.instants[first - 1];
+    if (p.time_s < t_ref - options_.window_s - kTimeEpsilon || p.rx_segment != ref.rx_segment ||
+        p.tx_segment != ref.tx_segment)
+      break;
+    --first;
+  }
+  WindowProblem problem;
+  std::vector<BeaconSample> ego_beacons, nb_beacons;
+  for (std::size_t k = first; k < n.instants.size(); ++k) {
+    const Instant& i = n.instants[k];
+    BeaconSample eb, nb;
+    eb.time_s = nb.time_s = i.time_s;
+    eb.yaw = i.rx_yaw;
+    nb.yaw = i.tx_yaw;
+    if (k > first) {
+      // The odometry is in world axes from the compass: back into the previous instant's body frame.
+      const Instant& p = n.instants[k - 1];
+      eb.displacement = rot(-p.rx_yaw) * (i.rx_odometry - p.rx_odometry);
+      nb.displacement = rot(-p.tx_yaw) * (i.tx_odometry - p.tx_odometry);
+    }
+    ego_beacons.push_back(eb);
+    nb_beacons.push_back(nb);
+    problem.observations.insert(problem.observations.end(), i.readings.begin(), i.readings.end());
+  }
+  if (static_cast<int>(problem.observations.size()) < options_.min_window_readings) {
+    ++stats_.too_few_readings;
+    return;
+  }
+  const LocalTrajectory ego_motion(ego_beacons, t_ref, options_.trajectory);
+  const LocalTrajectory nb_motion(nb_beacons, t_ref, options_.trajectory);
+  problem.neighbour = &n.config;
+  problem.ego_motion = &ego_motion;
+  problem.neighbour_motion = &nb_motion;
+  problem.reference_time_s = t_ref;
+  const double compass = angle_diff(ego_motion.smoothed_yaw(t_ref), nb_motion.smoothed_yaw(t_ref));
+  // Two compasses' white noise in the relative heading.
+  const double white = std::sqrt(2.0) * options_.compass_white_sigma_rad;
+  problem.heading_prior_mean = n.bias.prior_mean(compass);
+  problem.heading_prior_sigma = n.bias.prior_sigma(white);
+
+  ++stats_.fits;
+  std::optional<WindowEstimator::Result> result;
+  if (n.previous && t_ref - n.previous->time_s <= options_.warm_start_max_age_s &&
+      n.previous->time_s >= ego_beacons.front().time_s - kTimeEpsilon) {
+    std::vector<RelativeState> starts{carry(n.previous->state, n.previous->time_s, ego_motion, nb_motion)};
+    for (const auto& a : n.previous->alternatives)
+      starts.push_back(carry(a, n.previous->time_s, ego_motion, nb_motion));
+    result = solver_.estimate(problem, starts);
+    if (!usable(*result) || !fits_well(*result, options_.max_chi2_per_dof)) result.reset();
+  }
+  if (!result) result = solver_.estimate(problem);
+  const WindowEstimator::Result& r = *result;
+  if (accept(r, "window", t_ref, n.ego_station_id, id, out)) {
+    n.previous = Previous{t_ref, r.state, r.alternatives};
+    if (r.status == WindowEstimator::Status::ok)
+      n.bias.update(t_ref, compass, problem.heading_prior_sigma, r.state.heading, r.heading_information_from_light);
+  } else {
+    n.previous.reset();
+  }
+}
+
+void WindowPoseEstimator::estimate_snapshot(std::uint32_t id, Neighbour& n, std::vector<RelativePoseEstimate>& out) {
+  const Instant& ref = n.instants.back();
+  if (static_cast<int>(ref.readings.size()) < options_.min_snapshot_readings) return;
+  BeaconSample eb, nb;
+  eb.time_s = nb.time_s = ref.time_s;
+  eb.yaw = ref.rx_yaw;
+  nb.yaw = ref.tx_yaw;
+  const LocalTrajectory ego_motion({eb}, ref.time_s, options_.trajectory);
+  const LocalTrajectory nb_motion({nb}, ref.time_s, options_.trajectory);
+  WindowProblem problem;
+  problem.neighbour = &n.config;
+  problem.ego_motion = &ego_motion;
+  problem.neighbour_motion = &nb_motion;
+  problem.observations = ref.readings;
+  problem.reference_time_s = ref.time_s;
+  const double compass = angle_diff(ref.rx_yaw, ref.tx_yaw);
+  problem.heading_prior_mean = n.bias.prior_mean(compass);
+  problem.heading_prior_sigma = n.bias.prior_sigma(std::sqrt(2.0) * options_.compass_white_sigma_rad);
+  ++stats_.fits;
+  accept(solver_.estimate(problem), "snapshot", ref.time_s, n.ego_station_id, id, out);
+}
+
+CompositeEstimator::CompositeEstimator(std::vector<std::unique_ptr<PoseEstimator>> estimators)
+    : estimators_(std::move(estimators)) {
+  if (estimators_.empty()) throw std::invalid_argument("CompositeEstimator: no estimators");
+  for (const auto& e : estimators_)
+    if (!e) throw std::invalid_argument("CompositeEstimator: a null estimator in the list");
+}
+
+std::vector<RelativePoseEstimate> CompositeEstimator::add(const MatchedSample& sample) {
+  ++samples_;
+  std::vector<RelativePoseEstimate> out;
+  for (auto& e : estimators_) {
+    auto poses = e->add(sample);
+    out.insert(out.end(), std::make_move_iterator(poses.begin()), std::make_move_iterator(poses.end()));
+  }
+  return out;
+}
+
+EstimatorStats CompositeEstimator::stats() const {
+  EstimatorStats sum;
+  for (const auto& e : estimators_) {
+    const EstimatorStats s = e->stats();
+    sum.unpaired += s.unpaired;
+    sum.moved += s.moved;
+    sum.solved += s.solved;
+    sum.degenerate += s.degenerate;
+    sum.no_solution += s.no_solution;
+    sum.invalid += s.invalid;
+    sum.fits += s.fits;
+    sum.ambiguous += s.ambiguous;
+    sum.not_converged += s.not_converged;
+    sum.no_observations += s.no_observations;
+    sum.too_few_readings += s.too_few_readings;
+    sum.poor_fit += s.poor_fit;
+    sum.stale += s.stale;
+  }
+  sum.samples = samples_;
+  return sum;
+}
+
+}  // namespace v2vlp::participants

@@ -1,0 +1,402 @@
+// WindowPoseEstimator through the FrameMatcher, as the service sees it: beacons and photodiode
+// samples generated from the forward model (localization/tests/window_sim.hpp), matched, fed in.
+#include "v2vlp/participants/window_pose_estimator.hpp"
+
+#include <Eigen/Cholesky>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "../../localization/tests/window_sim.hpp"
+#include "rotation_scenario.hpp"
+#include "v2vlp/localization/angles.hpp"
+#include "v2vlp/participants/frame_matcher.hpp"
+
+namespace {
+
+using namespace v2vlp;
+using namespace v2vlp::participants;
+using v2vlp::testing::Motion;
+using v2vlp::testing::Scene;
+
+// Snapshot poses use one instant only: both yaws come from linear interpolation between beacons,
+// exact for the constant yaw rates of these scenes, and no odometry enters. What remains is the
+// LM tolerance (relative step 1e-10) on metre-sized states: 1e-6 m leaves wide room.
+constexpr double kSnapshotTolerance = 1e-6;
+
+struct Stream {
+  std::vector<RelativePoseEstimate> poses;
+  EstimatorStats stats;
+  std::vector<std::uint32_t> neighbours_at_end;
+};
+
+struct Vehicle {
+  VehicleConfig config;
+  Motion motion;
+  double visible_until_s = 1e300;  // its light stops reaching the ego after this time
+};
+
+// The stream of one ego and its neighbours over [0, duration]: every vehicle's beacons (exact or
+// with a compass), every visible (neighbour LED, ego photodiode) reading (noiseless or with the
+// receiver noise), through a FrameMatcher into `estimator`, in time order.
+Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double duration_s, PoseEstimator& estimator,
+        Rng* rng = nullptr, const ShotThermalParams* noise = nullptr, double compass_white = 0.0,
+        double compass_bias_sigma = 0.0, double beacon_period_s = 0.05) {
+  struct Timed {
+    double t;
+    bool beacon;
+    BeaconData b;
+    PhotodiodeData p;
+  };
+  std::vector<Timed> events;
+  auto add_beacons = [&](const Vehicle& v) {
+    Scene s;
+    s.t_ref = duration_s;
+    s.window_s = duration_s;
+    s.beacon_period = beacon_period_s;
+    std::optional<CompassNoise> compass;
+    if (rng && (compass_white > 0.0 || compass_bias_sigma > 0.0)) compass.emplace(compass_bias_sigma, compass_white, *rng);
+    const auto bs = s.beacons(v.motion, compass ? &*compass : nullptr, rng);
+    for (std::size_t k = 0; k < bs.size(); ++k)
+      events.push_back({bs[k].time_s, true,
+                        make_beacon(v.config, bs[k].time_s, yaw_to_heading_deg(bs[k].yaw), bs[k].displacement,
+                                    k == 0 ? -1.0 : 0.0),
+                        {}});
+  };
+  add_beacons(ego);
+  for (const auto& n : neighbours) {
+    add_beacons(n);
+    Scene s;
+    s.ego = ego.config;
+    s.neighbour = n.config;
+    s.ego_motion = ego.motion;
+    s.neighbour_motion = n.motion;
+    s.t_ref = duration_s;
+    s.window_s = duration_s;
+    for (const auto& o : s.observations(noise, rng)) {
+      if (o.time_s > n.visible_until_s || !(o.rss_w > 0.0)) continue;
+      events.push_back({o.time_s, false, {}, {ego.config.station_id, o.detector_id, n.config.station_id, o.led_id, o.time_s, o.rss_w}});
+    }
+  }
+  // Beacons before the samples of the same time, as a vehicle sends them.
+  std::stable_sort(events.begin(), events.end(), [](const Timed& a, const Timed& b) {
+    if (a.t != b.t) return a.t < b.t;
+    return a.beacon && !b.beacon;
+  });
+  FrameMatcher matcher(ego.config, {}, {});
+  Stream r;
+  auto feed = [&](const std::vector<MatchedSample>& matched) {
+    for (const auto& m : matched)
+      for (auto& p : estimator.add(m)) r.poses.push_back(std::move(p));
+  };
+  for (const auto& e : events) feed(e.beacon ? matcher.add_beacon(e.b) : matcher.add_sample(e.p));
+  r.stats = estimator.stats();
+  if (auto* w = dynamic_cast<WindowPoseEstimator*>(&estimator)) r.neighbours_at_end = w->neighbours();
+  return r;
+}
+
+RelativeState truth(const Vehicle& ego, const Vehicle& neighbour, double t) {
+  const Pose2 e = ego.motion.at(t), n = neighbour.motion.at(t);
+  return {e.to_body(n.position), wrap_pi(n.yaw - e.yaw)};
+}
+
+// A follower (ego) behind a leader in traffic: random speeds, gaps, lateral offsets, headings
+// anywhere (including across +-pi) and gentle constant yaw rates (both on the same bend).
+std::pair<Vehicle, Vehicle> random_pair(Rng& rng, bool multiface) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Vehicle ego, leader;
+  ego.config = v2vlp::testing::car_with_front_receiver(1, multiface);
+  leader.config = v2vlp::testing::car_with_tail_lights(2);
+  ego.motion.yaw0 = -kPi + 2.0 * kPi * u(rng);
+  ego.motion.speed = 5.0 + 10.0 * u(rng);
+  ego.motion.yaw_rate = -0.1 + 0.2 * u(rng);
+  const Pose2 start{Eigen::Vector2d::Zero(), ego.motion.yaw0};
+  // Gap between the centres: 4.5 m of car plus 3..8 m nose to tail.
+  leader.motion.p0 = start.to_world(Eigen::Vector2d(7.5 + 5.0 * u(rng), -1.0 + 2.0 * u(rng)));
+  leader.motion.yaw0 = wrap_pi(ego.motion.yaw0 + deg_to_rad(-5.0 + 10.0 * u(rng)));
+  leader.motion.speed = ego.motion.speed + (-0.7 + 1.4 * u(rng));
+  leader.motion.yaw_rate = ego.motion.yaw_rate + (-0.02 + 0.04 * u(rng));
+  return {ego, leader};
+}
+
+std::vector<RelativePoseEstimate> only(const std::vector<RelativePoseEstimate>& poses, const std::string& method) {
+  std::vector<RelativePoseEstimate> out;
+  for (const auto& p : poses)
+    if (p.method == method) out.push_back(p);
+  return out;
+}
+
+// Largest offset of the matcher's odometry from the true path: between beacons Delta t apart it
+// interpolates the centre linearly, i.e. on the chord of an arc of radius v / omega, which lies
+// v Delta t (omega Delta t) / 8 off the arc at most (the sagitta).
+double sagitta(const Motion& m, double dt) { return m.speed * dt * std::abs(m.yaw_rate) * dt / 8.0; }
+
+TEST(WindowPoseEstimator, NoiselessMovingVehiclesGiveWindowPosesAtTheTruthWithinTheOdometryInterpolationError) {
+  // The pseudo-beacons between two real beacons carry the matcher's linearly interpolated
+  // odometry, off the true arc by up to the sagitta (0.5 mm at 15 m/s, 0.1 rad/s, 20 Hz
+  // beacons). The fit spreads that offset over the window; bound the pose error by a small
+  // multiple of it plus the LM tolerance. 1e-3 m covers every scene drawn here.
+  constexpr double kWindowTolerance = 1e-3;
+  constexpr double kSagittaFactor = 2.0;
+  constexpr double kBeaconPeriod = 0.05;
+  Rng rng(20240606);
+  int checked = 0, ambiguous = 0, total = 0;
+  double worst = 0.0;
+  for (int scene = 0; scene < 40; ++scene) {
+    const bool multiface = scene % 2 == 1;
+    auto [ego, leader] = random_pair(rng, multiface);
+    WindowPoseEstimatorOptions o;
+    o.snapshot = false;
+    WindowPoseEstimator est(ego.config, o);
+    const Stream r = run(ego, {leader}, 2.5, est, nullptr, nullptr, 0.0, 0.0, kBeaconPeriod);
+    const double bound =
+        std::min(kWindowTolerance, 1e-6 + kSagittaFactor * std::max(sagitta(ego.motion, kBeaconPeriod),
+                                                                     sagitta(leader.motion, kBeaconPeriod)));
+    for (const auto& p : only(r.poses, "window")) {
+      ++total;
+      EXPECT_EQ(p.ego_station_id, 1u);
+      EXPECT_EQ(p.neighbour_station_id, 2u);
+      ASSERT_TRUE(p.covariance.has_value());
+      if (p.status != "ok") {
+        ++ambiguous;
+        continue;
+      }
+      const RelativeState t = truth(ego, leader, p.time_s);
+      const double err = (p.position_body - t.position).norm();
+      worst = std::max(worst, err);
+      EXPECT_LE(err, bound) << "scene " << scene << " t=" << p.time_s << (multiface ? " multiface" : " single");
+      ++checked;
+    }
+  }
+  // 2.5 s at 10 Hz, less the first windows with too few readings: ~23 per scene.
+  EXPECT_GE(checked, 40 * 15) << "worst " << worst;
+  // Noiseless readings with the exact compass prior leave no mirror minimum of equal fit.
+  EXPECT_LE(ambiguous, total / 20);
+}
+
+TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsReportedCovariance) {
+  // Normalised error squared e^T C^-1 e of the 2x2 position covariance: chi-square with 2 dof,
+  // mean 2, when the covariance is right. One pose per scene and per non-overlapping window keeps
+  // the samples independent; over >= 100 of them the mean has a standard deviation of at most
+  // 2 / sqrt(100) = 0.2. The band [1.2, 3.0] is 4 sigma around 2 (the covariance is a
+  // linearisation, and the odometry interpolation adds up to ~1 mm): a covariance off by a factor
+  // of 2 in either direction falls out.
+  constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
+  // Each vehicle's compass carries a constant bias of 0.5 deg (the options' default, inside the
+  // heading prior) but no white noise: the window model takes the heading changes inside the
+  // window as exact (WindowProblem has no trajectory noise), so white compass noise is not in the
+  // reported covariance (with 0.06 deg per beacon the multi-face NEES is already ~60).
+  constexpr double kCompassWhite = 0.0, kCompassBias = 0.008726646259971648;  // 0.5 deg
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  for (const bool multiface : {false, true}) {
+    Rng rng(multiface ? 77 : 78);
+    double sum = 0.0;
+    int n = 0;
+    for (int scene = 0; scene < 60; ++scene) {
+      auto [ego, leader] = random_pair(rng, multiface);
+      WindowPoseEstimatorOptions o;
+      o.snapshot = false;
+      WindowPoseEstimator est(ego.config, o);
+      const Stream r = run(ego, {leader}, 3.05, est, &rng, &noise, kCompassWhite, kCompassBias);
+      double next = 1.0;
+      for (const auto& p : only(r.poses, "window")) {
+        if (p.status != "ok" || p.time_s < next - 1e-9) continue;
+        next = p.time_s + 1.0;
+        const Eigen::Vector2d e = p.position_body - truth(ego, leader, p.time_s).position;
+        sum += e.dot(p.covariance->ldlt().solve(e));
+        ++n;
+      }
+    }
+    ASSERT_GE(n, 100) << (multiface ? "multiface" : "single");
+    const double mean = sum / n;
+    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
+    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
+    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+  }
+}
+
+TEST(WindowPoseEstimator, TwoTailLightsSeenByAMultiFaceReceiverGiveSnapshotPosesFromOneInstant) {
+  Rng rng(5);
+  int snapshots = 0;
+  for (int scene = 0; scene < 20; ++scene) {
+    auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+    WindowPoseEstimator est(ego.config);
+    const Stream r = run(ego, {leader}, 1.0, est);
+    for (const auto& p : only(r.poses, "snapshot")) {
+      if (p.status != "ok") continue;
+      EXPECT_NEAR((p.position_body - truth(ego, leader, p.time_s).position).norm(), 0.0, kSnapshotTolerance)
+          << "scene " << scene << " t=" << p.time_s;
+      ++snapshots;
+    }
+  }
+  // One per update period (10 Hz over 1 s) and scene, when the lights are in view.
+  EXPECT_GE(snapshots, 20 * 8);
+}
+
+TEST(WindowPoseEstimator, AOnePhotodiodeReceiverSeeingTwoLightsMakesNoSnapshot) {
+  // Two readings per instant for three unknowns: the snapshot needs min_snapshot_readings = 3.
+  Rng rng(6);
+  auto [ego, leader] = random_pair(rng, /*multiface=*/false);
+  WindowPoseEstimator est(ego.config);
+  const Stream r = run(ego, {leader}, 1.5, est);
+  EXPECT_TRUE(only(r.poses, "snapshot").empty());
+  EXPECT_FALSE(only(r.poses, "window").empty());
+}
+
+TEST(WindowPoseEstimator, ANeighbourThatLeavesStopsProducingPosesAndIsForgotten) {
+  Rng rng(8);
+  auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+  leader.visible_until_s = 1.5;
+  // A second leader in the next lane, 3.5 m to the left, seen throughout.
+  Vehicle other = leader;
+  other.config = v2vlp::testing::car_with_tail_lights(3);
+  other.motion.p0 = Pose2{leader.motion.p0, ego.motion.yaw0}.to_world(Eigen::Vector2d(2.0, 3.0));
+  other.visible_until_s = 1e300;
+  WindowPoseEstimator est(ego.config);
+  const Stream r = run(ego, {leader, other}, 3.0, est);
+  int before = 0, other_after = 0;
+  for (const auto& p : r.poses) {
+    if (p.neighbour_station_id == 2) {
+      EXPECT_LE(p.time_s, 1.5 + 1e-9) << p.method;
+      ++before;
+    } else if (p.time_s > 2.0) {
+      ++other_after;
+    }
+  }
+  EXPECT_GT(before, 0);
+  EXPECT_GT(other_after, 0);
+  EXPECT_EQ(r.neighbours_at_end, std::vector<std::uint32_t>{3});
+}
+
+TEST(WindowPoseEstimator, PublishesAtMostOnceEveryUpdatePeriodPerNeighbourAndMethod) {
+  Rng rng(9);
+  for (const double period : {0.1, 0.25}) {
+    auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+    WindowPoseEstimatorOptions o;
+    o.update_period_s = period;
+    WindowPoseEstimator est(ego.config, o);
+    constexpr double kDuration = 3.0;
+    const Stream r = run(ego, {leader}, kDuration, est);
+    for (const std::string method : {"window", "snapshot"}) {
+      const auto poses = only(r.poses, method);
+      for (std::size_t i = 1; i < poses.size(); ++i)
+        EXPECT_GE(poses[i].time_s - poses[i - 1].time_s, period - 1e-6) << method << " period " << period;
+      // Samples at 100 Hz: an update on the first instant at or after each period boundary, every
+      // one of which is published in these well-lit scenes (the first windows are too short).
+      EXPECT_GE(static_cast<double>(poses.size()), kDuration / period - 3) << method << " period " << period;
+      EXPECT_LE(static_cast<double>(poses.size()), kDuration / period + 1) << method << " period " << period;
+    }
+    // Every fit is one of the counted outcomes.
+    const EstimatorStats& s = r.stats;
+    EXPECT_EQ(s.fits, s.solved + s.degenerate + s.not_converged + s.no_observations + s.poor_fit);
+  }
+}
+
+TEST(WindowPoseEstimator, CountsNonFiniteAndStaleSamplesWithoutPublishing) {
+  const VehicleConfig ego = v2vlp::testing::car_with_front_receiver(1, true);
+  const VehicleConfig nb = v2vlp::testing::car_with_tail_lights(2);
+  WindowPoseEstimator est(ego);
+  MatchedSample m;
+  m.rx_station_id = 1;
+  m.tx_station_id = 2;
+  m.detector = ego.detectors.front();
+  m.emitter = nb.emitters.front();
+  m.rss_w = 1e-7;
+  m.rx_segment = m.tx_segment = 1;
+  m.time_s = 1.0;
+  EXPECT_TRUE(est.add(m).empty());
+  m.time_s = 1.01;
+  EXPECT_TRUE(est.add(m).empty());
+  m.time_s = 1.0;  // the instant at 1.0 s is complete
+  EXPECT_TRUE(est.add(m).empty());
+  EXPECT_EQ(est.stats().stale, 1u);
+  m.time_s = 1.02;
+  m.rss_w = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(est.add(m).empty());
+  m.rss_w = 1e-7;
+  m.rx_yaw = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(est.add(m).empty());
+  EXPECT_EQ(est.stats().invalid, 2u);
+  EXPECT_EQ(est.stats().samples, 5u);
+}
+
+TEST(WindowPoseEstimator, InvalidOptionsThrowNamingTheField) {
+  const VehicleConfig ego = v2vlp::testing::car_with_front_receiver(1, false);
+  auto expect_throw = [&](WindowPoseEstimatorOptions o, const std::string& field) {
+    try {
+      WindowPoseEstimator e(ego, o);
+      ADD_FAILURE() << "no error for " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  WindowPoseEstimatorOptions o;
+  o.window_s = 0.0;
+  expect_throw(o, "window_s");
+  o = {};
+  o.update_period_s = std::numeric_limits<double>::quiet_NaN();
+  expect_throw(o, "update_period_s");
+  o = {};
+  o.min_snapshot_readings = 1;
+  expect_throw(o, "min_snapshot_readings");
+  o = {};
+  o.min_window_readings = 0;
+  expect_throw(o, "min_window_readings");
+  o = {};
+  o.compass_white_sigma_rad = -1.0;
+  expect_throw(o, "compass_white_sigma_rad");
+  o = {};
+  o.max_chi2_per_dof = std::numeric_limits<double>::infinity();
+  expect_throw(o, "max_chi2_per_dof");
+  o = {};
+  o.receiver_noise.bandwidth_hz = -1.0;
+  expect_throw(o, "bandwidth");
+  VehicleConfig blind = ego;
+  blind.detectors.clear();
+  EXPECT_THROW(WindowPoseEstimator{blind}, std::invalid_argument);
+}
+
+TEST(CompositeEstimator, PublishesTheTwoSampleAndTheWindowMethodsSideBySide) {
+  // Seed 000's rig: vehicles that turn in place about their front sensors, so that the
+  // two-sample pairs hold; the windowed estimator sees the same matched samples.
+  const test::Scenario s = test::facing_pair();
+  const VehicleConfig& ego = s.vehicles[0].config;
+  std::vector<std::unique_ptr<PoseEstimator>> list;
+  list.push_back(std::make_unique<TwoSampleEstimator>());
+  list.push_back(std::make_unique<WindowPoseEstimator>(ego));
+  CompositeEstimator est(std::move(list));
+  FrameMatcher matcher(ego, {}, {});
+  std::map<std::string, int> methods;
+  std::uint64_t poses = 0;
+  auto feed = [&](const std::vector<MatchedSample>& matched) {
+    for (const auto& m : matched)
+      for (const auto& p : est.add(m)) {
+        ++methods[p.method];
+        ++poses;
+      }
+  };
+  const auto beacons = s.beacons();
+  std::size_t b = 0;
+  std::uint64_t fed = 0;
+  for (const auto& x : s.samples()) {
+    while (b < beacons.size() && beacons[b].time_s <= x.time_s) feed(matcher.add_beacon(beacons[b++]));
+    if (x.rx_station_id != ego.station_id) continue;
+    feed(matcher.add_sample(x));
+  }
+  fed = matcher.stats().samples_matched;
+  EXPECT_GT(methods["rx_rotation"], 0);
+  EXPECT_GT(methods["tx_rotation"], 0);
+  EXPECT_GT(methods["window"], 0);
+  const EstimatorStats st = est.stats();
+  EXPECT_EQ(st.samples, fed);  // counted once, not once per estimator
+  EXPECT_EQ(st.solved, poses);
+  EXPECT_GT(st.fits, 0u);
+  EXPECT_GT(st.unpaired + st.moved, 0u);
+  EXPECT_THROW(CompositeEstimator({}), std::invalid_argument);
+}
+
+}  // namespace
