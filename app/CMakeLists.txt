@@ -1,7 +1,7 @@
 # The `v2vlp` executable: one subcommand per file, registered through command.hpp.
 find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 
-add_executable(v2vlp main.cpp
+add_executable(v2vlp main.cpp options.cpp
   cmd_solve.cpp
   cmd_calibrate.cpp
   cmd_eval.cpp
@@ -19,8 +19,9 @@ if(V2VLP_WITH_DDS)
   target_link_libraries(v2vlp PRIVATE v2vlp::participants)
 endif()
 if(V2VLP_WITH_DDS AND V2VLP_WITH_SUMO)
-  # cmd_bridge.cpp, cmd_eval.cpp, cmd_demo.cpp join here with the SUMO bridge.
-  # target_link_libraries(v2vlp PRIVATE v2vlp::sim_bridge)
+  # The SUMO bridge and the demo (cmd_eval.cpp needs neither and is above).
+  target_sources(v2vlp PRIVATE cmd_bridge.cpp cmd_demo.cpp demo_support.cpp)
+  target_link_libraries(v2vlp PRIVATE v2vlp::sim_bridge)
 endif()
 
 install(TARGETS v2vlp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,5 +1,7 @@
 // v2vlp calibrate: fits the Lambertian order m and the detector's A*g from calibration readings.
 #include <boost/program_options.hpp>
+
+#include "options.hpp"
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -112,17 +114,7 @@ static int run_calibrate(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "v2vlp calibrate: " << e.what() << " (see v2vlp calibrate --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << kHelp << "\n" << opts << "\n";
-    return 0;
-  }
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm, kHelp, &pos)) return *done;
   if (input.empty()) {
     std::cerr << "v2vlp calibrate: no input file (see v2vlp calibrate --help)\n";
     return 2;

@@ -1,5 +1,7 @@
 // v2vlp eval: recorded relative poses against the ground truth -> report.json, report.md, PNG plots.
 #include <boost/program_options.hpp>
+
+#include "options.hpp"
 #include <cstdint>
 #include <iostream>
 #include <limits>
@@ -73,17 +75,7 @@ static int run_eval(int argc, char** argv) {
        "truth samples farther apart than this are a gap, not interpolated [s]")
       ("no-plots", "write report.json and report.md only");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "v2vlp eval: " << e.what() << " (see v2vlp eval --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << kHelp << "\n" << opts << "\n";
-    return 0;
-  }
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm, kHelp)) return *done;
   if (poses.empty() || truth.empty()) {
     std::cerr << "v2vlp eval: --poses and --truth are required (see v2vlp eval --help)\n";
     return 2;

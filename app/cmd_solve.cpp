@@ -1,6 +1,8 @@
 // v2vlp solve: two-sample measurements from CSV (file or stdin) -> relative positions as CSV.
 #include <algorithm>
 #include <boost/program_options.hpp>
+
+#include "options.hpp"
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -103,17 +105,7 @@ static int run_solve(int argc, char** argv) {
   po::positional_options_description pos;
   pos.add("input", 1);
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).positional(pos).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "v2vlp solve: " << e.what() << " (see v2vlp solve --help)\n";
-    return 2;
-  }
-  if (vm.count("help")) {
-    std::cout << kHelp << "\n" << opts << "\n";
-    return 0;
-  }
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm, kHelp, &pos)) return *done;
 
   v2vlp::TwoSampleSolver::Options options;
   options.min_range_m = min_range;

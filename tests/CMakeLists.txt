@@ -7,3 +7,6 @@ add_subdirectory(study)
 if(V2VLP_WITH_DDS)
   add_subdirectory(dds)
 endif()
+if(V2VLP_WITH_DDS AND V2VLP_WITH_SUMO)
+  add_subdirectory(demo)  # `v2vlp demo` and `v2vlp bridge` end to end
+endif()

@@ -1,0 +1,165 @@
+// v2vlp bridge: SUMO (embedded, or a TraCI server) -> every vehicle's beacons, photodiode
+// samples and ground truth, published over DDS and/or written as replay CSVs.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
+
+#include "command.hpp"
+#include "demo_support.hpp"
+#include "v2vlp/participants/participant.hpp"
+#include "v2vlp/participants/profiles.hpp"
+#include "v2vlp/participants/topics.hpp"
+#include "v2vlp/sim_bridge/csv_sink.hpp"
+#include "v2vlp/sim_bridge/dds_sink.hpp"
+#include "v2vlp/sim_bridge/traffic.hpp"
+
+namespace {
+
+namespace po = boost::program_options;
+namespace vp = v2vlp::participants;
+namespace sb = v2vlp::sim_bridge;
+
+double positive(const po::variables_map& vm, const char* name) {
+  const double v = vm[name].as<double>();
+  if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string("--") + name + " must be finite and > 0");
+  return v;
+}
+
+int run_bridge(int argc, char** argv) {
+  std::string scenario, traci, fleet, csv_out, participant_profile;
+  int traci_order = 1, domain = 0, connect_retries = 10;
+  long seed = 1;
+  double attenuation = 0.0;
+  po::options_description opts(
+      "v2vlp bridge (--scenario FILE.sumocfg | --traci HOST:PORT) [options]\n"
+      "Steps SUMO and plays every vehicle's compass, odometry, LEDs and photodiodes: publishes\n"
+      "v2vlp/beacon, v2vlp/photodiode and v2vlp/ground_truth over DDS (times in the payload are\n"
+      "simulation time) and/or writes the replay files of `v2vlp vehicle --replay DIR`\n"
+      "(beacons.csv, photodiode.csv, truth.csv, links.csv, stations.csv, fleet.json) into\n"
+      "--csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n\nOptions");
+  opts.add_options()
+      ("help,h", "show this help")
+      ("scenario", po::value(&scenario), "SUMO scenario (.sumocfg), run in this process through libsumo")
+      ("traci", po::value(&traci), "connect to a SUMO server (sumo --remote-port P) through libtraci instead")
+      ("traci-order", po::value(&traci_order)->default_value(1), "this client's place among the server's TraCI clients")
+      ("connect-retries", po::value(&connect_retries)->default_value(10), "TraCI connection attempts, one per second")
+      ("step-length", po::value<double>()->default_value(0.05), "SUMO step length [s] (libsumo; a TraCI server has its own)")
+      ("fleet", po::value(&fleet)->default_value("single"), "sensors: single | multiface")
+      ("beacon-hz", po::value<double>()->default_value(20.0), "beacon rate per vehicle [Hz]")
+      ("sample-hz", po::value<double>()->default_value(100.0), "photodiode sample rate [Hz]")
+      ("day", "daylight background noise")
+      ("night", "night background noise (default)")
+      ("attenuation-db-per-m", po::value(&attenuation)->default_value(0.0), "rain/fog extinction [dB/m]")
+      ("seed", po::value(&seed)->default_value(1), "seed of every random draw (SUMO's and the sensors')")
+      ("realtime", po::value<double>()->default_value(0.0), "simulated seconds per wall second (0: as fast as possible)")
+      ("duration", po::value<double>(), "simulated seconds to run (default: the scenario's end)")
+      ("csv-out", po::value(&csv_out), "write the replay CSVs into this directory")
+      ("no-dds", "do not publish over DDS (with --csv-out)")
+      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
+      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
+      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
+       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, opts), vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  po::notify(vm);
+  if (vm.count("scenario") == vm.count("traci"))
+    throw std::invalid_argument("give exactly one of --scenario FILE.sumocfg and --traci HOST:PORT");
+  if (vm.count("day") && vm.count("night")) throw std::invalid_argument("--day and --night exclude each other");
+  const bool dds = !vm.count("no-dds");
+  if (!dds && csv_out.empty()) throw std::invalid_argument("--no-dds without --csv-out: nothing to do");
+  const double realtime = vm["realtime"].as<double>();
+  if (!(std::isfinite(realtime) && realtime >= 0.0)) throw std::invalid_argument("--realtime must be >= 0");
+  const double duration = vm.count("duration") ? positive(vm, "duration") : std::numeric_limits<double>::infinity();
+
+  sb::BridgeConfig config;
+  config.fleet = sb::parse_fleet_kind(fleet);
+  config.beacon_period_s = 1.0 / positive(vm, "beacon-hz");
+  config.sample_period_s = 1.0 / positive(vm, "sample-hz");
+  config.optics.lighting = vm.count("day") ? sb::Lighting::day : sb::Lighting::night;
+  config.optics.attenuation_db_per_m = attenuation;
+  config.seed = static_cast<std::uint64_t>(seed);
+  config.validate();
+
+  std::unique_ptr<sb::TrafficSimulation> traffic;
+  if (vm.count("scenario")) {
+    if (!std::filesystem::is_regular_file(scenario))
+      throw std::invalid_argument("--scenario " + scenario + ": no such file");
+    sb::LibsumoOptions o;
+    o.sumocfg = scenario;
+    o.step_length_s = positive(vm, "step-length");
+    o.seed = seed;
+    traffic = sb::make_libsumo_simulation(o);
+  } else {
+    sb::LibtraciOptions o = sb::parse_traci_address(traci);
+    o.order = traci_order;
+    if (connect_retries < 1) throw std::invalid_argument("--connect-retries must be >= 1");
+    o.connect_retries = connect_retries;
+    if (!vm["step-length"].defaulted())
+      std::cerr << "v2vlp bridge: --step-length ignored: the TraCI server owns the step length\n";
+    // A server that is not there (or goes away) must be an error message, not SIGPIPE.
+    std::signal(SIGPIPE, SIG_IGN);
+    traffic = sb::make_libtraci_simulation(o);
+  }
+  std::cerr << "v2vlp bridge: " << traffic->version().text << ", step " << traffic->step_length_s() << " s, fleet "
+            << fleet << ", " << sb::to_string(config.optics.lighting) << "\n";
+
+  v2vlp::app::install_stop_signals();
+  sb::Bridge bridge(*traffic, config);
+  v2vlp::app::CountingSink counts;
+  bridge.add_sink(counts);
+
+  std::optional<v2vlp::app::StagedDirectory> staged;
+  std::unique_ptr<sb::CsvSink> csv;
+  std::unique_ptr<v2vlp::app::LinksCsvSink> links;
+  if (!csv_out.empty()) {
+    staged.emplace(csv_out);
+    csv = std::make_unique<sb::CsvSink>(staged->staging());
+    links = std::make_unique<v2vlp::app::LinksCsvSink>(staged->staged("links.csv"));
+    bridge.add_sink(*csv);
+    bridge.add_sink(*links);
+  }
+  std::unique_ptr<vp::OwnedParticipant> participant;
+  std::unique_ptr<sb::DdsSink> dds_sink;
+  if (dds) {
+    std::optional<std::string> profiles;
+    if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+    vp::load_profiles(profiles);
+    vp::register_types();
+    participant = std::make_unique<vp::OwnedParticipant>(domain, participant_profile);
+    dds_sink = std::make_unique<sb::DdsSink>(participant->get());
+    bridge.add_sink(*dds_sink);
+  }
+
+  v2vlp::app::LoopOptions loop;
+  loop.duration_s = duration;
+  loop.realtime = realtime;
+  loop.label = "v2vlp bridge: ";
+  const auto result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
+
+  const auto& c = bridge.counters();
+  std::cerr << "v2vlp bridge: " << (result.interrupted ? "interrupted" : "done") << " at t = " << result.end_time_s
+            << " s after " << result.wall_s << " s: " << c.appeared << " vehicles, " << c.beacons << " beacons, "
+            << c.samples << " photodiode samples, " << c.truths << " truth rows";
+  if (dds_sink) std::cerr << ", " << dds_sink->rejected().total() << " refused by DDS";
+  std::cerr << "\n";
+  if (csv) {
+    csv->finish();
+    links->finish();
+    staged->commit();
+    std::cerr << "v2vlp bridge: replay files in " << csv_out << " (" << links->rows() << " link rows)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+V2VLP_COMMAND("bridge", "SUMO co-simulation: publish beacons, photodiode samples and truth over DDS", run_bridge);

@@ -1,0 +1,228 @@
+#include "demo_support.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "v2vlp/io/csv.hpp"
+#include "v2vlp/participants/participant.hpp"
+
+namespace v2vlp::app {
+
+namespace fs = std::filesystem;
+namespace vp = v2vlp::participants;
+namespace sb = v2vlp::sim_bridge;
+using io::format_double;
+
+std::atomic<bool> g_stop_requested{false};
+extern "C" void v2vlp_demo_on_stop_signal(int) { g_stop_requested = true; }
+
+void install_stop_signals() {
+  std::signal(SIGINT, v2vlp_demo_on_stop_signal);
+  std::signal(SIGTERM, v2vlp_demo_on_stop_signal);
+}
+
+// --- StagedDirectory ---
+
+StagedDirectory::StagedDirectory(const std::string& final_dir)
+    : final_(final_dir), staging_(final_dir + "/.partial-" + std::to_string(::getpid())) {
+  std::error_code ec;
+  fs::create_directories(staging_, ec);
+  if (ec) throw std::runtime_error("cannot create directory '" + staging_ + "': " + ec.message());
+}
+
+StagedDirectory::~StagedDirectory() {
+  std::error_code ec;
+  fs::remove_all(staging_, ec);  // after commit() only the empty directory is left
+}
+
+void StagedDirectory::commit() {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(staging_)) {
+    const fs::path target = fs::path(final_) / entry.path().filename();
+    fs::rename(entry.path(), target, ec);
+    if (ec) throw std::runtime_error("cannot rename '" + entry.path().string() + "' to '" + target.string() + "': " + ec.message());
+  }
+  committed_ = true;
+}
+
+// --- LinksCsvSink ---
+
+LinksCsvSink::LinksCsvSink(const std::string& path) : path_(path), out_(path) {
+  if (!out_) throw std::runtime_error("cannot write " + path_);
+  out_ << "time_s,ego_station_id,neighbour_station_id\n";
+}
+
+void LinksCsvSink::on_photodiode_sample(const sb::PhotodiodeSample& s) {
+  // Samples come in time order; several detectors and LEDs of one pair share a time.
+  if (s.time_s != time_s_) {
+    time_s_ = s.time_s;
+    pairs_at_time_.clear();
+  }
+  if (!pairs_at_time_.insert({s.rx_station_id, s.tx_station_id}).second) return;
+  out_ << format_double(s.time_s) << ',' << s.rx_station_id << ',' << s.tx_station_id << '\n';
+  ++rows_;
+}
+
+void LinksCsvSink::finish() {
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw std::runtime_error("write error on " + path_);
+}
+
+// --- PoseCsvRecorder ---
+
+const char* const kPosesCsvHeader =
+    "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status,"
+    "cov_xx,cov_xy,cov_yy";
+
+PoseCsvRecorder::PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path)
+    : path_(path), out_(path), last_(std::chrono::steady_clock::now()) {
+  if (!out_) throw std::runtime_error("cannot write " + path_);
+  out_ << kPosesCsvHeader << '\n';
+  subscription_ = std::make_unique<vp::RelativePoseSubscription>(participant, [this](const msg::RelativePose& p) {
+    std::ostringstream row;
+    row << format_double(p.time_s()) << ',' << p.ego_station_id() << ',' << p.neighbour_station_id() << ','
+        << format_double(p.x_forward_m()) << ',' << format_double(p.y_left_m()) << ','
+        << format_double(p.relative_heading_deg()) << ',' << format_double(p.range_m()) << ',' << p.method() << ','
+        << p.status() << ',';
+    if (p.covariance_available())
+      row << format_double(p.covariance()[0]) << ',' << format_double(p.covariance()[1]) << ','
+          << format_double(p.covariance()[3]);
+    else
+      row << ",,";
+    std::lock_guard<std::mutex> lock(mutex_);
+    out_ << row.str() << '\n';
+    ++rows_;
+    last_ = std::chrono::steady_clock::now();
+  });
+}
+
+PoseCsvRecorder::~PoseCsvRecorder() { subscription_.reset(); }
+
+void PoseCsvRecorder::drain(std::chrono::milliseconds idle, std::chrono::milliseconds limit) {
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < limit) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (std::chrono::steady_clock::now() - last_ >= idle) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void PoseCsvRecorder::finish() {
+  subscription_.reset();  // no callback runs after this
+  std::lock_guard<std::mutex> lock(mutex_);
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw std::runtime_error("write error on " + path_);
+}
+
+std::uint64_t PoseCsvRecorder::rows() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rows_;
+}
+
+// --- LocalizerPerVehicle ---
+
+LocalizerPerVehicle::LocalizerPerVehicle(eprosima::fastdds::dds::DomainParticipant& participant,
+                                         vp::LocalizationServiceOptions options)
+    : participant_(participant), options_(std::move(options)) {}
+
+LocalizerPerVehicle::~LocalizerPerVehicle() { clear(); }
+
+void LocalizerPerVehicle::on_vehicle_appeared(const sb::VehicleAppeared& e) {
+  services_[e.station_id] = std::make_unique<vp::LocalizationService>(participant_, e.config, options_);
+  ++created_;
+}
+
+void LocalizerPerVehicle::on_vehicle_disappeared(const sb::VehicleDisappeared& e) {
+  const auto it = services_.find(e.station_id);
+  if (it == services_.end()) return;
+  retire(*it->second);
+  services_.erase(it);
+}
+
+void LocalizerPerVehicle::clear() {
+  for (auto& [id, service] : services_) retire(*service);
+  services_.clear();
+}
+
+namespace {
+void add_stats(vp::ServiceStats& sum, const vp::ServiceStats& s) {
+  sum.input.beacons_received += s.input.beacons_received;
+  sum.input.beacons_accepted += s.input.beacons_accepted;
+  sum.input.samples_received += s.input.samples_received;
+  sum.input.samples_matched += s.input.samples_matched;
+  for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r) sum.input.rejected[r] += s.input.rejected[r];
+  sum.estimator.samples += s.estimator.samples;
+  sum.estimator.solved += s.estimator.solved;
+  sum.poses_published += s.poses_published;
+  sum.publish_failures += s.publish_failures;
+}
+}  // namespace
+
+void LocalizerPerVehicle::retire(vp::LocalizationService& service) { add_stats(retired_, service.stats()); }
+
+vp::ServiceStats LocalizerPerVehicle::totals() const {
+  vp::ServiceStats sum = retired_;
+  for (const auto& [id, service] : services_) add_stats(sum, service->stats());
+  return sum;
+}
+
+// --- the loop ---
+
+LoopResult run_bridge_loop(sb::Bridge& bridge, sb::TrafficSimulation& traffic, const CountingSink& counts,
+                           const LoopOptions& options) {
+  using clock = std::chrono::steady_clock;
+  constexpr double kTimeEpsilonS = 1e-9;  // simulated times are sums of step lengths
+  const double until = std::min(options.duration_s, traffic.end_time_s());
+  const auto wall_start = clock::now();
+  const double sim_start = bridge.time_s();
+  auto last_print = wall_start;
+  std::uint64_t samples_at_print = counts.samples();
+  LoopResult result;
+  while (bridge.time_s() < until - kTimeEpsilonS) {
+    if (g_stop_requested) {
+      result.interrupted = true;
+      break;
+    }
+    // Traffic over: nothing left to simulate (a TraCI server would close the connection).
+    if (result.steps > 0 && traffic.min_expected_vehicles() == 0) break;
+    bridge.step();
+    ++result.steps;
+    if (options.realtime > 0.0) {
+      const auto due = wall_start + std::chrono::duration_cast<clock::duration>(
+                                        std::chrono::duration<double>((bridge.time_s() - sim_start) / options.realtime));
+      std::this_thread::sleep_until(due);
+    }
+    const auto now = clock::now();
+    const double since_print = std::chrono::duration<double>(now - last_print).count();
+    if (since_print >= options.progress_interval_s) {
+      const double rate = static_cast<double>(counts.samples() - samples_at_print) / since_print;
+      std::cerr << options.label << "t = " << format_double(std::round(bridge.time_s() * 100.0) / 100.0) << " / "
+                << format_double(until) << " s simulated, " << counts.vehicles() << " vehicles, "
+                << static_cast<long long>(std::llround(rate)) << " photodiode samples/s" << std::endl;
+      last_print = now;
+      samples_at_print = counts.samples();
+    }
+  }
+  result.end_time_s = bridge.time_s();
+  result.wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
+  return result;
+}
+
+int demo_domain_id(int index) {
+  const int range = vp::kMaxDomainId + 1;
+  return static_cast<int>((static_cast<long>(::getpid()) * 7 + index) % range);
+}
+
+}  // namespace v2vlp::app

@@ -1,0 +1,148 @@
+#pragma once
+// Parts shared by `v2vlp bridge` and `v2vlp demo`: the bridge's stepping loop (pacing,
+// progress, stop on a signal), output written under a staging name and renamed into place,
+// the links.csv writer, the in-process relative-pose recorder, and one LocalizationService per
+// simulated vehicle.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <utility>
+
+#include "v2vlp/participants/localization_service.hpp"
+#include "v2vlp/participants/subscribers.hpp"
+#include "v2vlp/sim_bridge/bridge.hpp"
+
+namespace v2vlp::app {
+
+// Set by SIGINT/SIGTERM once install_stop_signals() ran.
+extern std::atomic<bool> g_stop_requested;
+void install_stop_signals();
+
+// Files are written into DIR/.partial-<pid>/ and renamed into DIR by commit(), so that an
+// interrupted or failed run leaves no half-written file under its final name. Without commit()
+// the destructor removes the staging directory.
+class StagedDirectory {
+ public:
+  explicit StagedDirectory(const std::string& final_dir);  // throws std::runtime_error naming the directory
+  ~StagedDirectory();
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+  const std::string& staging() const { return staging_; }
+  const std::string& final_dir() const { return final_; }
+  std::string staged(const std::string& name) const { return staging_ + "/" + name; }
+  void commit();  // throws std::runtime_error naming the file that could not be renamed
+
+ private:
+  std::string final_, staging_;
+  bool committed_ = false;
+};
+
+// links.csv: time_s,ego_station_id,neighbour_station_id, one row per photodiode sample time and
+// (receiver, transmitter) pair with at least one visible LED -> photodiode link. The bridge
+// makes a sample for every visible link (even when noise drives the reading below zero), so
+// the samples are the visible links.
+class LinksCsvSink final : public sim_bridge::BridgeSink {
+ public:
+  explicit LinksCsvSink(const std::string& path);  // throws std::runtime_error naming the file
+  void on_photodiode_sample(const sim_bridge::PhotodiodeSample& s) override;
+  void finish();  // flushes and closes; throws std::runtime_error naming the file on a write error
+  std::uint64_t rows() const { return rows_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  double time_s_ = -1.0;
+  std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_at_time_;
+  std::uint64_t rows_ = 0;
+};
+
+// The columns of `v2vlp record`, plus the covariance when the method gives one (optional
+// columns of the evaluation's poses.csv; empty fields otherwise).
+extern const char* const kPosesCsvHeader;
+
+// Writes every v2vlp/relative_pose sample the participant receives to a CSV file.
+class PoseCsvRecorder {
+ public:
+  PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path);
+  ~PoseCsvRecorder();
+  // Returns once no pose arrived for `idle` (wall clock), or after `limit`. DDS delivers on its
+  // own threads: the last poses may arrive after the bridge's last step.
+  void drain(std::chrono::milliseconds idle, std::chrono::milliseconds limit);
+  void finish();  // ends the subscription, flushes and closes; throws naming the file on error
+  std::uint64_t rows() const;
+
+ private:
+  std::string path_;
+  mutable std::mutex mutex_;
+  std::ofstream out_;
+  std::uint64_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_;
+  std::unique_ptr<participants::RelativePoseSubscription> subscription_;
+};
+
+// One LocalizationService per vehicle on the network, on one shared participant: created when
+// the vehicle appears, destroyed when it disappears. Place it before the DDS sink so that a new
+// vehicle's readers exist before its first beacon is published.
+class LocalizerPerVehicle final : public sim_bridge::BridgeSink {
+ public:
+  LocalizerPerVehicle(eprosima::fastdds::dds::DomainParticipant& participant,
+                      participants::LocalizationServiceOptions options);
+  ~LocalizerPerVehicle() override;
+  void on_vehicle_appeared(const sim_bridge::VehicleAppeared& e) override;
+  void on_vehicle_disappeared(const sim_bridge::VehicleDisappeared& e) override;
+  void clear();  // destroys every service (their counters stay in totals())
+  std::size_t active() const { return services_.size(); }
+  std::uint64_t created() const { return created_; }
+  participants::ServiceStats totals() const;
+
+ private:
+  void retire(participants::LocalizationService& service);
+  eprosima::fastdds::dds::DomainParticipant& participant_;
+  participants::LocalizationServiceOptions options_;
+  std::map<std::uint32_t, std::unique_ptr<participants::LocalizationService>> services_;
+  participants::ServiceStats retired_;
+  std::uint64_t created_ = 0;
+};
+
+// Counts what the bridge emits, for the progress line.
+class CountingSink final : public sim_bridge::BridgeSink {
+ public:
+  void on_vehicle_appeared(const sim_bridge::VehicleAppeared&) override { ++vehicles_; }
+  void on_vehicle_disappeared(const sim_bridge::VehicleDisappeared&) override { --vehicles_; }
+  void on_photodiode_sample(const sim_bridge::PhotodiodeSample&) override { ++samples_; }
+  long vehicles() const { return vehicles_; }
+  std::uint64_t samples() const { return samples_; }
+
+ private:
+  long vehicles_ = 0;
+  std::uint64_t samples_ = 0;
+};
+
+struct LoopOptions {
+  double duration_s = 0.0;  // simulated; stops earlier at the scenario's end or when traffic is over
+  double realtime = 0.0;    // > 0: simulated seconds per wall second; 0: as fast as possible
+  double progress_interval_s = 1.0;  // wall seconds between progress lines on stderr
+  std::string label;        // progress line prefix
+};
+struct LoopResult {
+  double end_time_s = 0.0;
+  std::uint64_t steps = 0;
+  bool interrupted = false;  // stopped by a signal
+  double wall_s = 0.0;
+};
+// Steps the bridge until the duration, the scenario's end, the end of traffic, or a stop signal.
+LoopResult run_bridge_loop(sim_bridge::Bridge& bridge, sim_bridge::TrafficSimulation& traffic,
+                           const CountingSink& counts, const LoopOptions& options);
+
+// A DDS domain id for run `index` of this process: derived from the pid, so that concurrent
+// demos (and tests) mostly stay apart; in 0..kMaxDomainId.
+int demo_domain_id(int index);
+
+}  // namespace v2vlp::app

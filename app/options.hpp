@@ -1,0 +1,16 @@
+#pragma once
+// The command-line handling every subcommand shares.
+
+#include <boost/program_options.hpp>
+#include <optional>
+
+namespace v2vlp::app {
+
+// Parses a subcommand's arguments (argv[0] is its name). --help prints `help` (when given) and
+// the options: exit status 0. An unknown, malformed or missing required option prints
+// "v2vlp NAME: <what> (see v2vlp NAME --help)": exit status 2. nullopt: carry on with `vm`.
+std::optional<int> parse_options(int argc, char** argv, const boost::program_options::options_description& opts,
+                                 boost::program_options::variables_map& vm, const char* help = nullptr,
+                                 const boost::program_options::positional_options_description* positional = nullptr);
+
+}  // namespace v2vlp::app

@@ -1,0 +1,17 @@
+# `v2vlp demo` and `v2vlp bridge` as child processes, with real SUMO (libsumo in the demo, a
+# `sumo` server through libtraci for the bridge) and real Fast DDS.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(v2vlp_demo_tests demo_test.cpp)
+target_include_directories(v2vlp_demo_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../cli)  # cli_support.hpp
+target_link_libraries(v2vlp_demo_tests PRIVATE v2vlp::evaluation v2vlp::io nlohmann_json::nlohmann_json
+  GTest::gtest_main v2vlp::warnings)
+target_compile_definitions(v2vlp_demo_tests PRIVATE
+  V2VLP_CLI_PATH="$<TARGET_FILE:v2vlp>"
+  V2VLP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  V2VLP_SUMO_BINARY="${V2VLP_SUMO_BINARY}"
+  V2VLP_SUMO_HOME="${V2VLP_SUMO_HOME_DEFAULT}")
+add_dependencies(v2vlp_demo_tests v2vlp)
+# One ctest entry: the suite shares one demo run (SetUpTestSuite), which per-test discovery
+# would repeat for every test.
+add_test(NAME v2vlp_demo_tests COMMAND v2vlp_demo_tests)
+set_tests_properties(v2vlp_demo_tests PROPERTIES TIMEOUT 300)

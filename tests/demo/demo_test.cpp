@@ -1,0 +1,277 @@
+// `v2vlp demo` and `v2vlp bridge` as a user runs them, with real SUMO and real Fast DDS:
+//  - 10 s of `highway` through libsumo -> DDS -> one localizer per vehicle -> the recorder ->
+//    the evaluation: poses appear, and the report's figures are those recomputed here from the
+//    run's own poses.csv and truth.csv;
+//  - the bridge through libtraci against a `sumo` server this test starts on a free port;
+//  - bad input (a missing scenario, no server) fails with exit status 2 and writes nothing.
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <tuple>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_support.hpp"
+#include "v2vlp/evaluation/inputs.hpp"
+#include "v2vlp/evaluation/truth.hpp"
+
+namespace v2vlp::cli_test {
+namespace {
+
+namespace fs = std::filesystem;
+namespace ev = v2vlp::evaluation;
+
+// report.json carries doubles at round-trip precision; the recomputation below sums and sorts
+// in another order, so the figures agree to rounding: 1e-9 relative is ~1e6 ulps of slack.
+constexpr double kRelTol = 1e-9;
+// Simulated seconds of the demo run: the brief's 10 s of highway (vehicles depart from 0 s and
+// localizers answer within the first second, so 10 s gives thousands of poses).
+constexpr double kDemoSeconds = 10.0;
+// The libtraci bridge run: 5 s, i.e. 100 SUMO steps of 0.05 s.
+constexpr double kTraciSeconds = 5.0;
+constexpr double kStepS = 0.05;
+// The server needs a moment to open its port; the bridge retries once per second.
+constexpr int kConnectRetries = 20;
+
+struct ScratchDir {
+  ScratchDir() {
+    std::string tmpl = (fs::temp_directory_path() / "v2vlp-demo-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path = tmpl;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string path;
+};
+
+double quantile_linear(std::vector<double> v, double p) {  // numpy's default "linear"
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1.0) * p;
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - std::floor(h)) * (v[hi] - v[lo]);
+}
+
+void expect_close(double report, double recomputed, const std::string& what) {
+  EXPECT_NEAR(report, recomputed, kRelTol * std::max(1.0, std::abs(recomputed))) << what;
+}
+
+// The demo runs once for the suite (about half a minute); the tests read its files.
+class DemoCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new ScratchDir;
+    result_ = new RunResult(run_cli({"demo", "--scenario", "highway", "--fleet", "single", "--duration",
+                                     std::to_string(kDemoSeconds), "--out", dir_->path}));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static std::string run_dir() { return dir_->path + "/highway/single"; }
+  static ScratchDir* dir_;
+  static RunResult* result_;
+};
+ScratchDir* DemoCommand::dir_ = nullptr;
+RunResult* DemoCommand::result_ = nullptr;
+
+TEST_F(DemoCommand, FinishesAndWritesTheReportTheRunFilesAndThePlots) {
+  ASSERT_EQ(result_->exit_status, 0) << result_->err;
+  for (const char* f : {"report.json", "report.md"}) EXPECT_TRUE(fs::is_regular_file(dir_->path + "/" + f)) << f;
+  for (const char* f : {"poses.csv", "truth.csv", "links.csv", "stations.csv", "fleet.json"})
+    EXPECT_TRUE(fs::is_regular_file(run_dir() + "/" + f)) << f;
+  // Nothing left under a staging name.
+  for (const auto& e : fs::directory_iterator(run_dir()))
+    EXPECT_EQ(e.path().filename().string().rfind(".partial", 0), std::string::npos) << e.path();
+  EXPECT_NE(result_->out.find("| method |"), std::string::npos) << "the report table is printed";
+  EXPECT_NE(result_->out.find("report: " + dir_->path + "/report.json"), std::string::npos);
+}
+
+TEST_F(DemoCommand, RecordsPosesFromTheLocalizersWithTheTruthOfEveryVehicle) {
+  ASSERT_EQ(result_->exit_status, 0) << result_->err;
+  const auto poses = ev::read_poses_file(run_dir() + "/poses.csv");
+  const auto truth = ev::read_truth_file(run_dir() + "/truth.csv");
+  const auto links = ev::read_links_file(run_dir() + "/links.csv");
+  EXPECT_TRUE(poses.errors.empty()) << poses.errors.front();
+  EXPECT_TRUE(truth.errors.empty());
+  EXPECT_TRUE(links.errors.empty());
+  ASSERT_FALSE(poses.rows.empty()) << "no relative pose reached the recorder";
+  ASSERT_FALSE(links.rows.empty());
+  // Truth covers the run: the last truth row is at the run's end.
+  double last_truth = 0.0;
+  for (const auto& t : truth.rows) last_truth = std::max(last_truth, t.time_s);
+  EXPECT_NEAR(last_truth, kDemoSeconds, kStepS / 2);
+  // Every pose is between two vehicles that have truth.
+  const ev::TruthTrajectories tracks(truth.rows);
+  for (const auto& p : poses.rows) {
+    ASSERT_NE(p.ego, p.neighbour);
+    ASSERT_LE(p.time_s, kDemoSeconds + kStepS);
+  }
+  EXPECT_GE(tracks.stations(), 2u);
+}
+
+TEST_F(DemoCommand, ReportFiguresEqualThoseRecomputedFromPosesAndTruth) {
+  ASSERT_EQ(result_->exit_status, 0) << result_->err;
+  const auto report = nlohmann::json::parse(slurp(dir_->path + "/report.json"));
+  const auto& methods = report.at("scenarios").at("highway").at("single").at("methods");
+  ASSERT_TRUE(methods.is_object());
+  ASSERT_FALSE(methods.empty());
+
+  // Recompute: error = |estimate - truth of the neighbour centre in the ego body frame|, with
+  // both vehicles' truth interpolated at the pose's time (the documented definition).
+  const auto poses = ev::read_poses_file(run_dir() + "/poses.csv");
+  const ev::TruthTrajectories tracks(ev::read_truth_file(run_dir() + "/truth.csv").rows);
+  std::map<std::string, std::vector<double>> errors;
+  for (const auto& p : poses.rows) {
+    if (!p.has_position) continue;
+    const auto ego = tracks.at(p.ego, p.time_s), nb = tracks.at(p.neighbour, p.time_s);
+    if (ego.status != ev::TruthTrajectories::Status::ok || nb.status != ev::TruthTrajectories::Status::ok) continue;
+    const Eigen::Vector2d truth_body = ego.pose.to_body(nb.pose.position);
+    errors[p.method].push_back((Eigen::Vector2d(p.x_forward_m, p.y_left_m) - truth_body).norm());
+  }
+  ASSERT_FALSE(errors.empty());
+  for (const auto& [method, e] : errors) {
+    SCOPED_TRACE(method);
+    ASSERT_TRUE(methods.contains(method));
+    const auto& m = methods.at(method);
+    ASSERT_EQ(m.at("count").get<std::size_t>(), e.size());
+    double sum_sq = 0.0;
+    for (double x : e) sum_sq += x * x;
+    expect_close(m.at("median_m").get<double>(), quantile_linear(e, 0.5), "median_m");
+    expect_close(m.at("p95_m").get<double>(), quantile_linear(e, 0.95), "p95_m");
+    expect_close(m.at("rmse_m").get<double>(), std::sqrt(sum_sq / static_cast<double>(e.size())), "rmse_m");
+  }
+}
+
+// --- the bridge through libtraci ---
+
+int free_tcp_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  socklen_t len = sizeof a;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+    ::close(fd);
+    throw std::runtime_error("no free port");
+  }
+  const int port = ntohs(a.sin_port);
+  ::close(fd);
+  return port;
+}
+
+// A `sumo --remote-port P` server for the scope; killed if it did not end by itself.
+class SumoServer {
+ public:
+  SumoServer(const std::string& sumocfg, int port) {
+    ::setenv("SUMO_HOME", V2VLP_SUMO_HOME, 0);  // SUMO's XML schemas, without which it warns
+    std::vector<std::string> storage{V2VLP_SUMO_BINARY, "-c", sumocfg, "--remote-port", std::to_string(port),
+                                     "--no-step-log", "true"};
+    std::vector<char*> argv;
+    for (auto& s : storage) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    if (posix_spawn(&pid_, storage[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~SumoServer() {
+    if (pid_ <= 0) return;
+    // The server ends when its only client closes the connection; give it a moment.
+    for (int i = 0; i < 50; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  bool started() const { return pid_ > 0; }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(BridgeCommand, ThroughLibtraciToASumoServerWritesTheReplayFiles) {
+  ScratchDir dir;
+  const int port = free_tcp_port();
+  SumoServer server(std::string(V2VLP_SCENARIOS_DIR) + "/highway/highway.sumocfg", port);
+  ASSERT_TRUE(server.started());
+  const std::string out = dir.path + "/replay";
+  const auto r = run_cli({"bridge", "--traci", "127.0.0.1:" + std::to_string(port), "--connect-retries",
+                          std::to_string(kConnectRetries), "--csv-out", out, "--duration",
+                          std::to_string(kTraciSeconds), "--no-dds"});
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+
+  const auto truth = parse_table(slurp(out + "/truth.csv"));
+  EXPECT_EQ(truth.header, (std::vector<std::string>{"time_s", "station_id", "east_m", "north_m", "heading_deg"}));
+  ASSERT_FALSE(truth.rows.empty());
+  double last = 0.0;
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) {
+    last = std::max(last, truth.number(i, "time_s"));
+    const double h = truth.number(i, "heading_deg");
+    EXPECT_TRUE(h >= 0.0 && h < 360.0) << h;
+  }
+  EXPECT_NEAR(last, kTraciSeconds, kStepS / 2) << "the run stops at --duration";
+
+  const auto beacons = parse_table(slurp(out + "/beacons.csv"));
+  EXPECT_EQ(beacons.header,
+            (std::vector<std::string>{"time_s", "station_id", "heading_deg", "disp_forward_m", "disp_left_m"}));
+  EXPECT_FALSE(beacons.rows.empty());
+  const auto samples = parse_table(slurp(out + "/photodiode.csv"));
+  EXPECT_FALSE(samples.rows.empty()) << "platoons on the highway see each other's lights";
+  // Every link instant is a (time, rx, tx) of a photodiode sample and vice versa.
+  const auto links = parse_table(slurp(out + "/links.csv"));
+  EXPECT_EQ(links.header, (std::vector<std::string>{"time_s", "ego_station_id", "neighbour_station_id"}));
+  // Times compared in microseconds: photodiode.csv prints them with six decimals.
+  const auto us = [](double t) { return std::llround(t * 1e6); };
+  std::set<std::tuple<long long, std::string, std::string>> from_samples, from_links;
+  for (std::size_t i = 0; i < samples.rows.size(); ++i)
+    from_samples.insert({us(samples.number(i, "time_s")), samples.at(i, "rx_station_id"), samples.at(i, "tx_station_id")});
+  for (std::size_t i = 0; i < links.rows.size(); ++i)
+    from_links.insert({us(links.number(i, "time_s")), links.at(i, "ego_station_id"), links.at(i, "neighbour_station_id")});
+  EXPECT_EQ(from_links.size(), links.rows.size()) << "one row per time and pair";
+  EXPECT_EQ(from_links, from_samples);
+  EXPECT_TRUE(fs::is_regular_file(out + "/stations.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out + "/fleet.json"));
+}
+
+TEST(BridgeCommand, MissingScenarioFailsWithStatusTwoAndWritesNothing) {
+  ScratchDir dir;
+  const std::string out = dir.path + "/replay";
+  const auto r = run_cli({"bridge", "--scenario", dir.path + "/nope.sumocfg", "--csv-out", out, "--no-dds"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("nope.sumocfg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(BridgeCommand, AbsentSumoServerFailsWithStatusTwoAndLeavesNoHalfWrittenFile) {
+  ScratchDir dir;
+  const std::string out = dir.path + "/replay";
+  const auto r = run_cli({"bridge", "--traci", "127.0.0.1:" + std::to_string(free_tcp_port()), "--connect-retries",
+                          "1", "--csv-out", out, "--no-dds"});
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out)) << "no file under " << out;
+}
+
+}  // namespace
+}  // namespace v2vlp::cli_test
