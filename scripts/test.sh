@@ -16,6 +16,12 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # RelWithDebInfo: the sanitizers catch the same faults, and the statistical tests stay fast.
   CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
   echo "== tests (ASan + UBSan) =="
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  # new_delete_type_mismatch=0: Debian's Fast DDS 2.9 deletes some of its own objects through a
+  # base of another size (RTPSWriter, StatisticsReaderImpl) whenever a DataWriter or DataReader
+  # is deleted -- inside libfastrtps, not ours. The variables reach the child processes of the
+  # multi-process tests too.
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
+  LSAN_OPTIONS="suppressions=$here/scripts/sanitizer-suppressions.txt" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900
 fi
