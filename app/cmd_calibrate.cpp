@@ -138,18 +138,10 @@ static int run_calibrate(int argc, char** argv) {
     return 2;
   }
 
-  std::ifstream file;
-  std::istream* in = &std::cin;
-  std::string source = "<stdin>";
-  if (input != "-") {
-    file.open(input);
-    if (!file) {
-      std::cerr << "v2vlp calibrate: cannot open '" << input << "'\n";
-      return 2;
-    }
-    in = &file;
-    source = input;
-  }
+  v2vlp::app::InputSource opened;
+  if (!v2vlp::app::open_input(input, "calibrate", opened)) return 2;
+  std::istream* in = opened.stream;
+  const std::string& source = opened.source;
 
   std::optional<v2vlp::io::CsvReader> reader;
   std::size_t c_kind = 0, c_rss = 0;

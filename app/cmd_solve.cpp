@@ -115,18 +115,10 @@ static int run_solve(int argc, char** argv) {
   const v2vlp::TwoSampleSolver option_check(v2vlp::Channel::from_constants(1.0, 1.0, 0.0, v2vlp::kPi / 2.0), options);
   (void)option_check;
 
-  std::ifstream file;
-  std::istream* in = &std::cin;
-  std::string source = "<stdin>";
-  if (input != "-") {
-    file.open(input);
-    if (!file) {
-      std::cerr << "v2vlp solve: cannot open '" << input << "'\n";
-      return 2;
-    }
-    in = &file;
-    source = input;
-  }
+  v2vlp::app::InputSource opened;
+  if (!v2vlp::app::open_input(input, "solve", opened)) return 2;
+  std::istream* in = opened.stream;
+  const std::string& source = opened.source;
 
   std::optional<v2vlp::io::CsvReader> reader;
   Columns col{};

@@ -27,4 +27,20 @@ std::optional<int> parse_options(int argc, char** argv, const po::options_descri
   return std::nullopt;
 }
 
+bool open_input(const std::string& path, const char* command, InputSource& input) {
+  if (path == "-") {
+    input.stream = &std::cin;
+    input.source = "<stdin>";
+    return true;
+  }
+  input.file.open(path);
+  if (!input.file) {
+    std::cerr << "v2vlp " << command << ": cannot open '" << path << "'\n";
+    return false;
+  }
+  input.stream = &input.file;
+  input.source = path;
+  return true;
+}
+
 }  // namespace v2vlp::app

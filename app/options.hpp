@@ -2,7 +2,10 @@
 // The command-line handling every subcommand shares.
 
 #include <boost/program_options.hpp>
+#include <fstream>
+#include <istream>
 #include <optional>
+#include <string>
 
 namespace v2vlp::app {
 
@@ -12,5 +15,17 @@ namespace v2vlp::app {
 std::optional<int> parse_options(int argc, char** argv, const boost::program_options::options_description& opts,
                                  boost::program_options::variables_map& vm, const char* help = nullptr,
                                  const boost::program_options::positional_options_description* positional = nullptr);
+
+// An input named on the command line: "-" is standard input, anything else a file. `source` is
+// the name that error messages give (the path, or "<stdin>").
+struct InputSource {
+  std::ifstream file;
+  std::istream* stream = nullptr;
+  std::string source;
+};
+
+// Opens `path` into `input`. false (after "v2vlp NAME: cannot open 'path'" on stderr) when the
+// file cannot be opened.
+bool open_input(const std::string& path, const char* command, InputSource& input);
 
 }  // namespace v2vlp::app
