@@ -46,7 +46,13 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   }
   coeffs_ = a.colPivHouseholderQr().solve(unwrapped);
   if (n > terms) residual_rms_ = std::sqrt((a * coeffs_ - unwrapped).squaredNorm() / (n - terms));
-  for (int j = 1; j < terms; ++j) coeffs_[j] /= std::pow(scale, j);  // back to powers of (t - t_ref)
+  // Back to powers of (t - t_ref): c_j = c'_j / scale^j, and the covariance likewise.
+  Eigen::VectorXd unscale(terms);
+  for (int j = 0; j < terms; ++j) unscale[j] = std::pow(scale, -j);
+  coeffs_ = coeffs_.cwiseProduct(unscale);
+  const Eigen::MatrixXd ata = a.transpose() * a;
+  const Eigen::MatrixXd ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
+  unit_covariance_ = unscale.asDiagonal() * ata_inv * unscale.asDiagonal();
 
   // Integrate the displacements with the smoothed headings.
   positions_.resize(n);
@@ -56,6 +62,44 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
     positions_[i] = prev_pose.position + prev_pose.rotation() * beacons[i].displacement;
   }
   ref_pose_ = integrated_pose(t_ref);
+
+  // Each displacement is rotated by the smoothed heading at the start of its segment, whose
+  // derivative with respect to c_j is (t_{i-1} - t_ref)^j: the rotated displacement turns by it.
+  const int nj = terms - 1;
+  position_jacobians_.assign(n, Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, nj));
+  for (int i = 1; i < n; ++i) {
+    const Eigen::Vector2d step = positions_[i] - positions_[i - 1];
+    const Eigen::Vector2d turned(-step.y(), step.x());
+    const double tau = times_[i - 1] - t_ref;
+    position_jacobians_[i] = position_jacobians_[i - 1];
+    double p = tau;
+    for (int j = 0; j < nj; ++j, p *= tau) position_jacobians_[i].col(j) += turned * p;
+  }
+  ref_position_jacobian_ = integrated_position_jacobian(t_ref);
+}
+
+Eigen::MatrixXd LocalTrajectory::coefficient_covariance(double sigma) const {
+  return sigma * sigma * unit_covariance_;
+}
+
+Eigen::Matrix<double, 2, Eigen::Dynamic> LocalTrajectory::integrated_position_jacobian(double t) const {
+  const std::size_t n = times_.size();
+  if (n == 1) return position_jacobians_[0];
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  i = std::clamp<std::size_t>(i, 1, n - 1) - 1;
+  const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  return (1.0 - f) * position_jacobians_[i] + f * position_jacobians_[i + 1];
+}
+
+Eigen::Matrix<double, 3, Eigen::Dynamic> LocalTrajectory::relative_pose_jacobian(double t) const {
+  const int nj = heading_terms() - 1;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> jac(3, nj);
+  // relative position = R(-yaw_ref) (P(t) - P(t_ref)); yaw_ref does not depend on c_j, j >= 1.
+  jac.topRows<2>() = ref_pose_.rotation().transpose() * (integrated_position_jacobian(t) - ref_position_jacobian_);
+  const double tau = t - t_ref_;
+  double p = tau;
+  for (int j = 0; j < nj; ++j, p *= tau) jac(2, j) = p;
+  return jac;
 }
 
 double LocalTrajectory::smoothed_yaw(double t) const {

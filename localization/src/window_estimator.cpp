@@ -1,5 +1,6 @@
 #include "v2vlp/localization/window_estimator.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -25,6 +26,8 @@ const char* to_string(WindowEstimator::Status status) {
 
 // One reading with everything the model needs that does not depend on the unknown state.
 struct WindowEstimator::Prepared {
+  static constexpr int kMaxNuisance = 3;  // heading polynomial of degree <= 3: c_1..c_3 per vehicle
+  static constexpr int kMaxDim = 3 + 2 * kMaxNuisance;
   struct Row {
     Eigen::Vector2d led_in_nb_ref;  // LED position in the neighbour's reference-time body frame
     double led_yaw_in_nb_ref;       // LED boresight yaw in that frame
@@ -37,57 +40,105 @@ struct WindowEstimator::Prepared {
     Eigen::Vector2d pd_dir;             // unit boresight of the photodiode, ego body frame
     double k, m, n, fov, cos_fov;
     double z, sigma;
+    // Sensitivity to the nuisance states (heading coefficients c_1.. of each vehicle): of the ego
+    // centre and yaw at t_k, and of the LED position and boresight in the neighbour's frame.
+    Eigen::Matrix<double, 2, kMaxNuisance> ego_pos_jac;
+    Eigen::Matrix<double, 1, kMaxNuisance> ego_yaw_jac;
+    Eigen::Matrix<double, 2, kMaxNuisance> led_pos_jac;
+    Eigen::Matrix<double, 1, kMaxNuisance> led_yaw_jac;
   };
   std::vector<Row> rows;
-  bool has_prior = false;
-  double prior_mean = 0.0, prior_sigma = 0.0;
+  int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
+  int dim() const { return 3 + ne + nn; }
+  bool has_prior = false;  // a prior on the relative heading
+  double prior_mean = 0.0;
+  double prior_sigma = std::numeric_limits<double>::infinity();  // heading marginal, all parts
+  // Prior on the state block [prior_offset, dim): heading (with has_prior) and the nuisance
+  // states. Residual = prior_sqrt_info * (state block - mean); mean (prior_mean, 0, ..., 0).
+  int prior_offset = 3;
+  Eigen::MatrixXd prior_sqrt_info;
+  int prior_rows() const { return static_cast<int>(prior_sqrt_info.rows()); }
 };
 
 namespace {
 
 constexpr double kHalfPi = kPi / 2;
+using StateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, WindowEstimator::Prepared::kMaxDim, 1>;
+using GradRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, WindowEstimator::Prepared::kMaxDim>;
 
 Eigen::Matrix2d rot(double a) {
   const double c = std::cos(a), s = std::sin(a);
   return (Eigen::Matrix2d() << c, -s, s, c).finished();
 }
 
+Eigen::Vector2d perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }  // J v: a quarter turn
+
 // The state's rotation, computed once per evaluation rather than once per reading.
 struct StateTrig {
-  Eigen::Vector3d x;
+  StateVec x;
   Eigen::Matrix2d r_psi;
-  explicit StateTrig(const Eigen::Vector3d& s) : x(s), r_psi(rot(s[2])) {}
+  int ne, nn;
+  StateTrig(const StateVec& s, int n_ego, int n_nb) : x(s), r_psi(rot(s[2])), ne(n_ego), nn(n_nb) {}
 };
 
 // Predicted reading of one row at a state, and optionally its gradient. Angles are handled as
 // dot and cross products (cos and sin of phi and theta) so that a reading costs one pow and no
-// other transcendental. Outside the admissible angles the model gives the noise offset N and a
-// zero gradient.
-double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st, Eigen::RowVector3d* grad) {
-  const Eigen::Vector2d led_rot = st.r_psi * r.led_in_nb_ref;
-  const Eigen::Vector2d v = r.ego_rot_t * (st.x.head<2>() + led_rot - r.ego_pos) - r.pd_mount;  // PD -> LED at t_k
-  const Eigen::Vector2d led_dir = r.ego_rot_t * (st.r_psi * r.led_dir_in_nb_ref);
+// other transcendental (and a sincos per vehicle with nuisance states). Outside the admissible
+// angles the model gives the noise offset N and a zero gradient.
+double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st, GradRow* grad) {
+  Eigen::Matrix2d r_eps = r.ego_rot_t;
+  Eigen::Vector2d ego_pos = r.ego_pos, led_pos = r.led_in_nb_ref, led_dir_nb = r.led_dir_in_nb_ref;
+  if (st.ne > 0) {
+    const auto a = st.x.segment(3, st.ne);
+    ego_pos += r.ego_pos_jac.leftCols(st.ne) * a;
+    r_eps = rot(-(r.ego_yaw_jac.head(st.ne) * a)(0, 0)) * r_eps;
+  }
+  if (st.nn > 0) {
+    const auto b = st.x.segment(3 + st.ne, st.nn);
+    led_pos += r.led_pos_jac.leftCols(st.nn) * b;
+    led_dir_nb = rot((r.led_yaw_jac.head(st.nn) * b)(0, 0)) * led_dir_nb;
+  }
+  const Eigen::Vector2d led_rot = st.r_psi * led_pos;
+  const Eigen::Vector2d u = st.x.head<2>() + led_rot - ego_pos;  // ego centre at t_k -> LED, reference axes
+  const Eigen::Vector2d v = r_eps * u - r.pd_mount;               // PD -> LED at t_k
+  const Eigen::Vector2d led_dir = r_eps * (st.r_psi * led_dir_nb);
   const double d2 = v.squaredNorm();
   const double d = std::sqrt(d2);
   // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v.
   const double c_th = r.pd_dir.dot(v) / d, s_th = (r.pd_dir.x() * v.y() - r.pd_dir.y() * v.x()) / d;
   const double c_ph = -led_dir.dot(v) / d, s_ph = (led_dir.y() * v.x() - led_dir.x() * v.y()) / d;
   if (!(d2 > 0.0) || !(c_ph > 0.0) || !(c_th > r.cos_fov)) {
-    if (grad) grad->setZero();
+    if (grad) grad->setZero(st.x.size());
     return r.n;
   }
   const double q = r.k * std::pow(c_ph, r.m) * c_th / d2;
   if (grad) {
+    grad->resize(st.x.size());
     // d ln q / d bearing = -m tan(phi) - tan(theta); d ln q / d led_yaw = m tan(phi);
     // d ln q / d v (through the range) = -2 v / d^2; d bearing / d v = (-v_y, v_x) / d^2.
     const double tp = s_ph / c_ph, tt = s_th / c_th;
     const Eigen::Vector2d dbearing(-v.y() / d2, v.x() / d2);
     const Eigen::RowVector2d dq_dv = q * ((-r.m * tp - tt) * dbearing - 2.0 * v / d2).transpose();
-    const Eigen::Vector2d dv_dpsi = r.ego_rot_t * Eigen::Vector2d(-led_rot.y(), led_rot.x());
-    grad->head<2>() = dq_dv * r.ego_rot_t;
-    (*grad)[2] = dq_dv * dv_dpsi + q * r.m * tp;
+    const double dq_dled_yaw = q * r.m * tp;  // the LED's boresight in the ego frame at t_k
+    grad->head<2>() = dq_dv * r_eps;
+    (*grad)[2] = dq_dv * (r_eps * perp(led_rot)) + dq_dled_yaw;
+    // Ego nuisance: moves the ego centre and turns the ego frame at t_k (d R(-eps) u / d eps = -J R(-eps) u).
+    const Eigen::Vector2d turned = -perp(r_eps * u);
+    for (int j = 0; j < st.ne; ++j)
+      (*grad)[3 + j] = dq_dv * (turned * r.ego_yaw_jac[j] - r_eps * r.ego_pos_jac.col(j)) - dq_dled_yaw * r.ego_yaw_jac[j];
+    // Neighbour nuisance: moves the LED and turns its boresight in the neighbour's frame.
+    const Eigen::Matrix2d r_both = r_eps * st.r_psi;
+    for (int j = 0; j < st.nn; ++j)
+      (*grad)[3 + st.ne + j] = dq_dv * (r_both * r.led_pos_jac.col(j)) + dq_dled_yaw * r.led_yaw_jac[j];
   }
   return q + r.n;
+}
+
+// The prior's residuals at a state (heading wrapped).
+Eigen::VectorXd prior_residuals(const WindowEstimator::Prepared& p, const StateVec& x) {
+  Eigen::VectorXd e = x.segment(p.prior_offset, p.dim() - p.prior_offset);
+  if (p.has_prior) e[0] = wrap_pi(e[0] - p.prior_mean);
+  return p.prior_sqrt_info * e;
 }
 
 // Residuals for Eigen's LM: normalised readings through a Huber loss (as the square root of
@@ -96,7 +147,7 @@ struct WindowFunctor : Eigen::DenseFunctor<double> {
   const WindowEstimator::Prepared& p;
   double huber;
   WindowFunctor(const WindowEstimator::Prepared& prep, double huber_threshold)
-      : Eigen::DenseFunctor<double>(3, static_cast<int>(prep.rows.size()) + (prep.has_prior ? 1 : 0)),
+      : Eigen::DenseFunctor<double>(prep.dim(), static_cast<int>(prep.rows.size()) + prep.prior_rows()),
         p(prep), huber(huber_threshold) {}
 
   // Huber: rho(r) = r^2/2 (|r| <= k), k|r| - k^2/2 beyond; residual sign(r) sqrt(2 rho).
@@ -113,48 +164,58 @@ struct WindowFunctor : Eigen::DenseFunctor<double> {
   }
 
   int operator()(const InputType& xd, ValueType& f) const {
-    const Eigen::Vector3d x = xd;
-    const StateTrig st(x);
-    for (std::size_t i = 0; i < p.rows.size(); ++i) {
-      const auto& r = p.rows[i];
+    const StateVec x = xd;
+    const StateTrig st(x, p.ne, p.nn);
+    const auto nr = static_cast<Eigen::Index>(p.rows.size());
+    for (Eigen::Index i = 0; i < nr; ++i) {
+      const auto& r = p.rows[static_cast<std::size_t>(i)];
       double s;
-      robust((predict_row(r, st, nullptr) - r.z) / r.sigma, &f[static_cast<Eigen::Index>(i)], &s);
+      robust((predict_row(r, st, nullptr) - r.z) / r.sigma, &f[i], &s);
     }
-    if (p.has_prior) f[static_cast<Eigen::Index>(p.rows.size())] = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
+    if (p.prior_rows() > 0) f.tail(p.prior_rows()) = prior_residuals(p, x);
     return 0;
   }
 
   int df(const InputType& xd, JacobianType& j) const {
-    const Eigen::Vector3d x = xd;
-    const StateTrig st(x);
-    Eigen::RowVector3d g;
-    for (std::size_t i = 0; i < p.rows.size(); ++i) {
-      const auto& r = p.rows[i];
+    const StateVec x = xd;
+    const StateTrig st(x, p.ne, p.nn);
+    GradRow g;
+    const auto nr = static_cast<Eigen::Index>(p.rows.size());
+    for (Eigen::Index i = 0; i < nr; ++i) {
+      const auto& r = p.rows[static_cast<std::size_t>(i)];
       double out, s;
       robust((predict_row(r, st, &g) - r.z) / r.sigma, &out, &s);
-      j.row(static_cast<Eigen::Index>(i)) = g * (s / r.sigma);
+      j.row(i) = g * (s / r.sigma);
     }
-    if (p.has_prior) j.row(static_cast<Eigen::Index>(p.rows.size())) << 0.0, 0.0, 1.0 / p.prior_sigma;
+    if (p.prior_rows() > 0) {
+      j.bottomRows(p.prior_rows()).setZero();
+      j.bottomRightCorner(p.prior_rows(), p.dim() - p.prior_offset) = p.prior_sqrt_info;
+    }
     return 0;
   }
 };
 
 // Information matrix J^T J of the normalised (non-robust) residuals at x, and their chi-square.
-Eigen::Matrix3d information(const WindowEstimator::Prepared& p, const Eigen::Vector3d& x, double* chi2) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+// with_prior = false: the readings alone.
+Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2, bool with_prior = true) {
+  const int n = p.dim();
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   double c = 0.0;
-  Eigen::RowVector3d g;
-  const StateTrig st(x);
+  GradRow g;
+  const StateTrig st(x, p.ne, p.nn);
   for (const auto& r : p.rows) {
     const double res = (predict_row(r, st, &g) - r.z) / r.sigma;
     c += res * res;
-    const Eigen::RowVector3d gn = g / r.sigma;
-    h += gn.transpose() * gn;
+    const GradRow gn = g / r.sigma;
+    h.selfadjointView<Eigen::Lower>().rankUpdate(gn.transpose());
   }
-  if (p.has_prior) {
-    const double res = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
-    c += res * res;
-    h(2, 2) += 1.0 / (p.prior_sigma * p.prior_sigma);
+  h = h.selfadjointView<Eigen::Lower>();
+  if (p.prior_rows() > 0) {
+    c += prior_residuals(p, x).squaredNorm();
+    if (with_prior) {
+      const int k = n - p.prior_offset;
+      h.bottomRightCorner(k, k) += p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
+    }
   }
   if (chi2) *chi2 = c;
   return h;
@@ -165,15 +226,74 @@ Eigen::Matrix3d information(const WindowEstimator::Prepared& p, const Eigen::Vec
 // smallest eigenvalue is 1 for independent directions and 0 when one direction is a combination
 // of the others. Below 1e-10 the weakest combination is known 1e5 times worse than the axes
 // suggest: no fix at all.
-std::optional<Eigen::Matrix3d> invert_information(const Eigen::Matrix3d& h) {
-  const Eigen::Vector3d diag = h.diagonal();
+std::optional<Eigen::MatrixXd> invert_information(const Eigen::MatrixXd& h) {
+  const Eigen::VectorXd diag = h.diagonal();
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
-  const Eigen::Vector3d s = diag.cwiseSqrt().cwiseInverse();
-  const Eigen::Matrix3d normalised = s.asDiagonal() * h * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(normalised);
+  const Eigen::VectorXd s = diag.cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd normalised = s.asDiagonal() * h * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(normalised);
   if (!(es.eigenvalues().minCoeff() > 1e-10)) return std::nullopt;
-  const Eigen::Matrix3d inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-  return Eigen::Matrix3d(s.asDiagonal() * inv_n * s.asDiagonal());
+  const Eigen::MatrixXd inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  return Eigen::MatrixXd(s.asDiagonal() * inv_n * s.asDiagonal());
+}
+
+// The prior on [heading, ego c_1.., neighbour c_1..]. Each is a linear map of the polynomial
+// fits' errors (both vehicles' coefficients, white compass noise) and of the relative bias:
+// heading - mean = e_ego,0 - e_nb,0 - e_bias, and each nuisance state = -e_c,j. Its covariance
+// is that map applied to the fits' covariances; the square-root information whitens it.
+void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
+  p->has_prior = std::isfinite(problem.heading_prior_sigma) && problem.heading_prior_sigma > 0.0 &&
+                 std::isfinite(problem.heading_prior_mean);
+  p->prior_offset = p->has_prior ? 2 : 3;
+  const int rows = (p->has_prior ? 1 : 0) + p->ne + p->nn;
+  p->prior_sqrt_info.resize(0, 0);
+  if (rows == 0) return;
+  const bool white = p->ne + p->nn > 0 || (std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0);
+  const int ta = white ? problem.ego_motion->heading_terms() : 1;
+  const int tb = white ? problem.neighbour_motion->heading_terms() : 1;
+  Eigen::MatrixXd sources = Eigen::MatrixXd::Zero(ta + tb + 1, ta + tb + 1);
+  if (white) {
+    sources.topLeftCorner(ta, ta) = problem.ego_motion->coefficient_covariance(problem.compass_white_sigma);
+    sources.block(ta, ta, tb, tb) = problem.neighbour_motion->coefficient_covariance(problem.compass_white_sigma);
+  }
+  const double bias_sigma = p->has_prior ? problem.heading_prior_sigma : 0.0;
+  sources(ta + tb, ta + tb) = bias_sigma * bias_sigma;
+  Eigen::MatrixXd map = Eigen::MatrixXd::Zero(rows, ta + tb + 1);
+  int row = 0;
+  if (p->has_prior) {
+    map(row, 0) = 1.0;
+    map(row, ta) = -1.0;
+    map(row, ta + tb) = -1.0;
+    ++row;
+  }
+  for (int j = 1; j <= p->ne; ++j) map(row++, j) = -1.0;
+  for (int j = 1; j <= p->nn; ++j) map(row++, ta + j) = -1.0;
+  const Eigen::MatrixXd cov = map * sources * map.transpose();
+  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  if (llt.info() != Eigen::Success || !cov.allFinite()) {
+    // A fit without spread in time (beacons at one instant): keep the heading prior only.
+    p->ne = p->nn = 0;
+    p->prior_offset = p->has_prior ? 2 : 3;
+    p->prior_sqrt_info.resize(p->has_prior ? 1 : 0, p->has_prior ? 1 : 0);
+    if (p->has_prior) {
+      p->prior_sigma = std::sqrt(bias_sigma * bias_sigma + sources(0, 0) + sources(ta, ta));
+      p->prior_sqrt_info(0, 0) = 1.0 / p->prior_sigma;
+    }
+    return;
+  }
+  p->prior_sqrt_info = llt.matrixL().solve(Eigen::MatrixXd::Identity(rows, rows));
+  if (p->has_prior) {
+    p->prior_mean = problem.heading_prior_mean;
+    p->prior_sigma = std::sqrt(cov(0, 0));
+  }
+}
+
+StateVec state_vector(const RelativeState& s, int dim) {
+  StateVec x = StateVec::Zero(dim);
+  x[0] = s.position.x();
+  x[1] = s.position.y();
+  x[2] = s.heading;
+  return x;
 }
 
 }  // namespace
@@ -221,6 +341,12 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
   std::vector<PairConstants> pairs;
   double pose_time = std::numeric_limits<double>::quiet_NaN();
   Pose2 nb, eg;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> eg_jac, nb_jac;
+  const bool white = std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0;
+  if (white) {
+    p.ne = std::min(Prepared::kMaxNuisance, problem.ego_motion->heading_terms() - 1);
+    p.nn = std::min(Prepared::kMaxNuisance, problem.neighbour_motion->heading_terms() - 1);
+  }
   p.rows.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
@@ -247,6 +373,8 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
       pose_time = o.time_s;
       nb = problem.neighbour_motion->relative_pose(o.time_s);
       eg = problem.ego_motion->relative_pose(o.time_s);
+      if (p.ne > 0) eg_jac = problem.ego_motion->relative_pose_jacobian(o.time_s);
+      if (p.nn > 0) nb_jac = problem.neighbour_motion->relative_pose_jacobian(o.time_s);
     }
     Prepared::Row r;
     r.led_in_nb_ref = nb.to_world(led->mount);
@@ -265,14 +393,23 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     r.cos_fov = pc->cos_fov;
     r.z = o.rss_w;
     r.sigma = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
+    r.ego_pos_jac.setZero();
+    r.ego_yaw_jac.setZero();
+    r.led_pos_jac.setZero();
+    r.led_yaw_jac.setZero();
+    for (int j = 0; j < p.ne; ++j) {
+      r.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
+      r.ego_yaw_jac[j] = eg_jac(2, j);
+    }
+    // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
+    const Eigen::Vector2d swing = perp(nb.rotation() * led->mount);
+    for (int j = 0; j < p.nn; ++j) {
+      r.led_pos_jac.col(j) = nb_jac.block<2, 1>(0, j) + swing * nb_jac(2, j);
+      r.led_yaw_jac[j] = nb_jac(2, j);
+    }
     p.rows.push_back(r);
   }
-  if (std::isfinite(problem.heading_prior_sigma) && problem.heading_prior_sigma > 0.0 &&
-      std::isfinite(problem.heading_prior_mean)) {
-    p.has_prior = true;
-    p.prior_mean = problem.heading_prior_mean;
-    p.prior_sigma = problem.heading_prior_sigma;
-  }
+  build_prior(problem, &p);
   if (p.rows.empty())
     *why_empty = "no usable readings (" + std::to_string(unknown) + " unknown ids, " + std::to_string(saturated) +
                  " saturated, " + std::to_string(bad) + " non-finite)";
@@ -324,18 +461,19 @@ double WindowEstimator::predict(const WindowProblem& problem, const RssObservati
   std::string why;
   const Prepared p = prepare(one, &why);
   if (p.rows.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return predict_row(p.rows.front(), StateTrig(Eigen::Vector3d(state.position.x(), state.position.y(), state.heading)), nullptr);
+  return predict_row(p.rows.front(), StateTrig(state_vector(state, p.dim()), p.ne, p.nn), nullptr);
 }
 
 Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const RelativeState& truth) const {
   std::string why;
   Prepared p = prepare(problem, &why);
-  const Eigen::Vector3d x(truth.position.x(), truth.position.y(), truth.heading);
+  const StateVec x = state_vector(truth, p.dim());
   // The bound uses the noise at the true reading, not at the (noisy) measured one.
-  const StateTrig st(x);
+  const StateTrig st(x, p.ne, p.nn);
   for (auto& r : p.rows) r.z = predict_row(r, st, nullptr);
   const auto inv = invert_information(information(p, x, nullptr));
-  return inv ? *inv : Eigen::Matrix3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()).asDiagonal());
+  return inv ? Eigen::Matrix3d(inv->topLeftCorner<3, 3>())
+             : Eigen::Matrix3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()).asDiagonal());
 }
 
 WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts_in) const {
@@ -345,8 +483,11 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     res.status = Status::no_observations;
     return res;
   }
+  const int dim = prep.dim();
+  res.nuisance_states = dim - 3;
+  res.heading_prior_sigma = prep.prior_sigma;
   res.observations_used = static_cast<int>(prep.rows.size());
-  res.degrees_of_freedom = static_cast<int>(prep.rows.size()) + (prep.has_prior ? 1 : 0) - 3;
+  res.degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
   std::vector<RelativeState> starts = starts_in;
   if (starts.empty()) {
     // Screen the fan by its chi-square and refine only the most promising starts: a start in a
@@ -355,7 +496,7 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     std::vector<std::pair<double, RelativeState>> scored;
     for (const auto& st : starts) {
       double chi2 = 0.0;
-      information(prep, Eigen::Vector3d(st.position.x(), st.position.y(), st.heading), &chi2);
+      information(prep, state_vector(st, dim), &chi2);
       scored.push_back({chi2, st});
     }
     const std::size_t keep = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(options_.refined_starts));
@@ -371,7 +512,7 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
   }
 
   struct Minimum {
-    Eigen::Vector3d x;
+    StateVec x;
     double chi2;
     bool converged;
   };
@@ -383,10 +524,10 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     lm.setXtol(1e-10);  // relative step: 1 um at 10 m, far below any noise
     lm.setFtol(1e-10);
     lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
-    Eigen::VectorXd x(3);
-    x << s.position.x(), s.position.y(), s.heading;
-    const auto status = lm.minimize(x);
+    Eigen::VectorXd xd = state_vector(s, dim);
+    const auto status = lm.minimize(xd);
     res.evaluations += static_cast<int>(lm.nfev());
+    StateVec x = xd;
     x[2] = wrap_pi(x[2]);
     if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
     const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
@@ -419,16 +560,28 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
-  const Eigen::Matrix3d h = information(prep, best.x, nullptr);
+  const Eigen::MatrixXd h = information(prep, best.x, nullptr);
   {
-    // Schur complement of the position block in the information without the prior.
-    Eigen::Matrix3d h_light = h;
-    if (prep.has_prior) h_light(2, 2) -= 1.0 / (prep.prior_sigma * prep.prior_sigma);
-    const Eigen::Matrix2d hpp = h_light.topLeftCorner<2, 2>();
-    const Eigen::FullPivLU<Eigen::Matrix2d> lu(hpp);
-    if (lu.isInvertible())
-      res.heading_information_from_light = std::max(
-          0.0, h_light(2, 2) - (h_light.block<1, 2>(2, 0) * lu.solve(h_light.block<2, 1>(0, 2)))(0, 0));
+    // The heading's information from the light: the readings and the nuisance states' own prior,
+    // the heading prior left out; every other state (position, nuisance) marginalised.
+    Eigen::MatrixXd h_light = information(prep, best.x, nullptr, false);
+    const int k = dim - 3;
+    if (k > 0) {
+      const Eigen::MatrixXd block_cov =
+          (prep.prior_sqrt_info.transpose() * prep.prior_sqrt_info).inverse().bottomRightCorner(k, k);
+      h_light.bottomRightCorner(k, k) += block_cov.inverse();
+    }
+    std::vector<int> others;
+    for (int i = 0; i < dim; ++i)
+      if (i != 2) others.push_back(i);
+    Eigen::MatrixXd hoo(dim - 1, dim - 1);
+    Eigen::VectorXd hoh(dim - 1);
+    for (int a = 0; a < dim - 1; ++a) {
+      hoh[a] = h_light(others[static_cast<std::size_t>(a)], 2);
+      for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(others[static_cast<std::size_t>(a)], others[static_cast<std::size_t>(b)]);
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(hoo);
+    if (lu.isInvertible()) res.heading_information_from_light = std::max(0.0, h_light(2, 2) - hoh.dot(lu.solve(hoh)));
   }
   const auto cov = invert_information(h);
   if (!cov) {
@@ -436,7 +589,7 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     res.message = "the readings do not determine the pose (singular information matrix)";
     return res;
   }
-  res.covariance = *cov;
+  res.covariance = cov->topLeftCorner<3, 3>();
   if (!best.converged) {
     res.status = Status::not_converged;
     res.message = "Levenberg-Marquardt stopped at its evaluation limit";

@@ -54,13 +54,15 @@ TEST(RelativeHeadingBias, IsLearnedFromTurnsAndImprovesTheFix) {
     p.reference_time_s = 1.0 + k;
     const WindowEstimator est(s.ego, noise);
     const RelativeState truth = s.truth();
-    // Naive: trust the compasses (bias sigma of both as the prior's spread).
+    // Both vehicles' compass white noise is modelled by the estimator (nuisance states).
+    p.compass_white_sigma = white;
+    // Naive: trust the compasses (the bias sigma of both as the prior's spread).
     p.heading_prior_mean = c;
-    p.heading_prior_sigma = std::hypot(std::sqrt(2.0) * bias_sigma, white / 2);
+    p.heading_prior_sigma = std::sqrt(2.0) * bias_sigma;
     const auto naive = est.estimate(p);
     // Learned: the bias estimate so far.
     p.heading_prior_mean = learner.prior_mean(c);
-    p.heading_prior_sigma = learner.prior_sigma(white / 2);
+    p.heading_prior_sigma = learner.sigma_rad();
     const auto learned = est.estimate(p);
     ASSERT_EQ(learned.status, WindowEstimator::Status::ok) << learned.message;
     EXPECT_GT(learned.heading_information_from_light, 1.0 / std::pow(deg_to_rad(0.5), 2))
@@ -69,16 +71,16 @@ TEST(RelativeHeadingBias, IsLearnedFromTurnsAndImprovesTheFix) {
       naive_err = (naive.state.position - truth.position).norm();
       learned_err = (learned.state.position - truth.position).norm();
     }
-    learner.update(p.reference_time_s, c, p.heading_prior_sigma, learned.state.heading, learned.heading_information_from_light);
+    const double c_white_var = e.coefficient_covariance(white)(0, 0) + n.coefficient_covariance(white)(0, 0);
+    learner.update(p.reference_time_s, c, learned.heading_prior_sigma, learned.state.heading,
+                   learned.heading_information_from_light, c_white_var);
   }
   std::printf("true beta %.3f deg, learned %.3f +- %.3f deg; last fix: naive %.4f m, learned %.4f m\n",
               rad_to_deg(true_beta), rad_to_deg(learner.bias_rad()), rad_to_deg(learner.sigma_rad()), naive_err, learned_err);
   // Ten turning windows remove at least three quarters of the bias uncertainty the compasses
-  // start with (sqrt(2) x 0.5 deg). The learner's own sigma is not asserted: the window does not
-  // yet propagate the compass white noise in its odometry (heading-rate error of the smoothing),
-  // so the light's heading information is overstated by a factor of ~3 here.
-  EXPECT_LT(std::abs(angle_diff(true_beta, learner.bias_rad())), 0.25 * std::sqrt(2.0) * bias_sigma);
+  // start with (sqrt(2) x 0.5 deg), and the learner's sigma is honest: the error is within 3 of it.
   EXPECT_LT(learner.sigma_rad(), 0.3 * std::sqrt(2.0) * bias_sigma);
+  EXPECT_LT(std::abs(angle_diff(true_beta, learner.bias_rad())), 3.0 * learner.sigma_rad());
 }
 
 }  // namespace

@@ -63,6 +63,74 @@ TEST(LocalTrajectory, SmoothingAveragesCompassWhiteNoise) {
   EXPECT_LT(std::sqrt(sq / runs), 0.8 * sigma);
 }
 
+// Shifting every compass reading by delta (t - t_ref)^j moves the fitted c_j by exactly delta
+// (the fit is linear and t^j is in its basis): the change of the relative poses over delta is
+// the Jacobian, up to the curvature of the map (second order: delta = 1e-6 rad leaves ~1e-6
+// relative).
+TEST(LocalTrajectory, PoseJacobianMatchesAShiftOfTheHeadingCoefficients) {
+  Scene s;
+  s.ego_motion = Motion{{3.0, -2.0}, 0.4, 14.0, 0.25};
+  const auto beacons = s.beacons(s.ego_motion);
+  const LocalTrajectory tr(beacons, s.t_ref);
+  ASSERT_EQ(tr.heading_terms(), 3);
+  constexpr double kDelta = 1e-6;
+  // Linearity error ~ delta x second derivative (metres per rad^2 ~ 10 m) plus rounding of
+  // poses ~1e-15 m over delta: 1e-5 m/rad absolute is far above both and far below the ~1-10 m/rad
+  // Jacobian entries.
+  constexpr double kJacobianTol = 1e-5;
+  // Between beacons the Jacobian is interpolated linearly while the arc bends with the heading
+  // change of its segment: off by ~ segment length x its heading change (0.7 m x 0.0125 rad) per rad.
+  constexpr double kBetweenBeaconsTol = 0.02;
+  for (int j = 1; j < tr.heading_terms(); ++j) {
+    auto shifted = beacons;
+    for (auto& b : shifted) b.yaw += kDelta * std::pow(b.time_s - s.t_ref, j);
+    const LocalTrajectory moved(shifted, s.t_ref);
+    for (double t = s.t_ref - s.window_s; t <= s.t_ref + 1e-9; t += 0.025) {
+      const Pose2 a = tr.relative_pose(t), b = moved.relative_pose(t);
+      const Eigen::Vector3d numeric((b.position - a.position).x() / kDelta, (b.position - a.position).y() / kDelta,
+                                    angle_diff(a.yaw, b.yaw) / kDelta);
+      const Eigen::Vector3d analytic = tr.relative_pose_jacobian(t).col(j - 1);
+      const double phase = std::fmod((t - (s.t_ref - s.window_s)) / s.beacon_period + 1e-9, 1.0);
+      const double tol = phase < 1e-6 ? kJacobianTol : kBetweenBeaconsTol;
+      EXPECT_NEAR((numeric - analytic).head<2>().norm(), 0.0, tol) << "c_" << j << " at t = " << t;
+      EXPECT_NEAR(numeric[2], analytic[2], 1e-6) << "c_" << j << " at t = " << t;
+    }
+  }
+}
+
+// The fit's coefficient covariance is the spread of the coefficients over compass noise draws.
+TEST(LocalTrajectory, CoefficientCovarianceMatchesTheSpreadOverCompassNoise) {
+  Scene s;
+  s.ego_motion = Motion{{0, 0}, 1.0, 10.0, 0.2};
+  const auto exact = s.beacons(s.ego_motion);
+  const LocalTrajectory truth(exact, s.t_ref);
+  const double sigma = deg_to_rad(0.5);
+  const Eigen::MatrixXd model = truth.coefficient_covariance(sigma);
+  Rng rng(8);
+  const CompassNoise compass(0.0, sigma, rng);
+  constexpr int kDraws = 4000;
+  // Finite differences of the fitted polynomial recover the coefficients: value, slope and
+  // curvature at t_ref from three evaluations spaced h apart (exact for a quadratic).
+  const double h = 0.1;
+  auto coefficients = [&](const LocalTrajectory& tr) {
+    const double y0 = tr.smoothed_yaw(s.t_ref), ym = angle_diff(y0, tr.smoothed_yaw(s.t_ref - h)),
+                 yp = angle_diff(y0, tr.smoothed_yaw(s.t_ref + h));
+    return Eigen::Vector3d(y0, (yp - ym) / (2 * h), (yp + ym) / (2 * h * h));
+  };
+  const Eigen::Vector3d c_true = coefficients(truth);
+  Eigen::Matrix3d emp = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < kDraws; ++i) {
+    const LocalTrajectory tr(s.beacons(s.ego_motion, &compass, &rng), s.t_ref);
+    Eigen::Vector3d e = coefficients(tr) - c_true;
+    e[0] = wrap_pi(e[0]);
+    emp += e * e.transpose();
+  }
+  emp /= kDraws;
+  // A variance from 4000 draws has a relative spread of sqrt(2/4000) = 2.2 %: 10 % is > 4 of those.
+  constexpr double kVarianceRelTol = 0.10;
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(emp(j, j) / model(j, j), 1.0, kVarianceRelTol) << "c_" << j;
+}
+
 TEST(LocalTrajectory, RejectsUnsortedOrEmptyBeacons) {
   EXPECT_THROW(LocalTrajectory({}, 0.0), std::invalid_argument);
   std::vector<BeaconSample> b(2);
@@ -80,7 +148,10 @@ struct Fit {
   LocalTrajectory ego, nb;
   WindowProblem problem;
   Fit(const Scene& s, std::vector<RssObservation> obs, double prior_mean, double prior_sigma)
-      : ego(s.beacons(s.ego_motion), s.t_ref), nb(s.beacons(s.neighbour_motion), s.t_ref) {
+      : Fit(s, s.beacons(s.ego_motion), s.beacons(s.neighbour_motion), std::move(obs), prior_mean, prior_sigma) {}
+  Fit(const Scene& s, const std::vector<BeaconSample>& ego_beacons, const std::vector<BeaconSample>& nb_beacons,
+      std::vector<RssObservation> obs, double prior_mean, double prior_sigma)
+      : ego(ego_beacons, s.t_ref), nb(nb_beacons, s.t_ref) {
     problem.neighbour = &s.neighbour;
     problem.ego_motion = &ego;
     problem.neighbour_motion = &nb;
@@ -200,6 +271,91 @@ TEST(WindowNoisy, EmpiricalCovarianceMatchesReportedCovarianceAndTheBound) {
 }
 
 // ---- Snapshot modes ----
+
+// Compass white noise: both vehicles' headings inside the window come from noisy compasses
+// (0.5 deg per beacon, issue 6's default). With the noise modelled (the heading coefficients as
+// nuisance states) the reported covariance, the bound and the spread of the errors agree; taken
+// as exact, the reported covariance is several times too small (the defect this model fixes).
+struct CompassCase {
+  const char* name;
+  bool multiface;
+  double ego_yaw_rate, nb_yaw_rate;  // [rad/s]
+};
+
+class WindowCompassNoise : public ::testing::TestWithParam<CompassCase> {};
+
+TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
+  const CompassCase c = GetParam();
+  Rng rng(123);
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, c.multiface);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.ego_motion = Motion{{0, 0}, 0.3, 12.0, c.ego_yaw_rate};
+  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
+  Motion nb{{0, 0}, 0.0, 11.0, c.nb_yaw_rate};
+  nb.yaw0 = e_ref.yaw + deg_to_rad(3) - c.nb_yaw_rate * s.t_ref;
+  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + 8.0, 0.8)) - nb.at(s.t_ref).position;
+  s.neighbour_motion = nb;
+  const RelativeState truth = s.truth();
+  const auto noise = testing::default_noise_night();
+  const WindowEstimator est(s.ego, noise);
+  const double white = deg_to_rad(0.5), bias_sigma = deg_to_rad(0.3);
+  const CompassNoise compass(0.0, white, rng);
+  std::normal_distribution<double> bias_noise(0.0, bias_sigma);
+
+  Fit truth_fit(s, s.observations(), truth.heading, bias_sigma);
+  truth_fit.problem.compass_white_sigma = white;
+  const Eigen::Matrix2d bound = est.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>();
+
+  constexpr int kDraws = 400;
+  std::vector<Eigen::Vector2d> errors;
+  Eigen::Matrix2d reported = Eigen::Matrix2d::Zero(), reported_exact = Eigen::Matrix2d::Zero();
+  for (int i = 0; i < kDraws; ++i) {
+    Fit fit(s, s.beacons(s.ego_motion, &compass, &rng), s.beacons(s.neighbour_motion, &compass, &rng),
+            s.observations(&noise, &rng), 0.0, bias_sigma);
+    // The prior as a localizer forms it: the smoothed compasses at t_ref, minus a bias estimate
+    // that is itself off by bias_sigma.
+    fit.problem.heading_prior_mean =
+        wrap_pi(angle_diff(fit.ego.smoothed_yaw(s.t_ref), fit.nb.smoothed_yaw(s.t_ref)) + bias_noise(rng));
+    fit.problem.compass_white_sigma = white;
+    // Started at the truth: this test is about the covariance; finding the basin from the default
+    // fan is WindowNoiseless's (and it would make the 1600 fits here 8x slower).
+    const auto r = est.estimate(fit.problem, {truth});
+    ASSERT_EQ(r.status, WindowEstimator::Status::ok) << r.message;
+    EXPECT_EQ(r.nuisance_states, 4);
+    errors.push_back(r.state.position - truth.position);
+    reported += r.covariance.topLeftCorner<2, 2>() / kDraws;
+    if (i < 50) {  // the same window with the headings taken as exact
+      WindowProblem exact = fit.problem;
+      exact.compass_white_sigma = 0.0;
+      exact.heading_prior_sigma = r.heading_prior_sigma;
+      const auto re = est.estimate(exact, {r.state});
+      reported_exact += re.covariance.topLeftCorner<2, 2>() / 50;
+    }
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& e : errors) mean += e / kDraws;
+  Eigen::Matrix2d emp = Eigen::Matrix2d::Zero();
+  for (const auto& e : errors) emp += (e - mean) * (e - mean).transpose() / (kDraws - 1);
+  std::printf("%s: bound trace %.4g m^2, reported %.4g, headings-exact %.4g, empirical %.4g, bias %.3g m\n", c.name,
+              bound.trace(), reported.trace(), reported_exact.trace(), emp.trace(), mean.norm());
+  // As in WindowNoisy: 400 draws estimate a variance to 7 % (1 sigma); 25 % is 3.5 of those. The
+  // linearised nuisance model is exact for the polynomial (it is linear in the coefficients) up to
+  // the second-order terms of the integrated positions, far below that.
+  EXPECT_NEAR(emp.trace() / bound.trace(), 1.0, 0.25);
+  EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
+  EXPECT_LT(mean.norm(), 4.0 * std::sqrt(bound.trace() / kDraws));
+  // The defect this guards against: ignoring the white noise understates the spread by >= 1.5x.
+  EXPECT_GT(emp.trace() / reported_exact.trace(), 1.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, WindowCompassNoise,
+    ::testing::Values(CompassCase{"SinglePhotodiodeStraight", false, 0.0, 0.0},
+                      CompassCase{"SinglePhotodiodeBothTurning", false, 0.15, -0.1},
+                      CompassCase{"MultifaceStraight", true, 0.0, 0.0},
+                      CompassCase{"MultifaceBothTurning", true, 0.3, 0.25}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(WindowSnapshot, LightClusterLocalizesFromOneInstantAndItsCovarianceIsSeed002sJacobianCovariance) {
   Scene s;

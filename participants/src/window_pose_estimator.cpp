@@ -1,6 +1,7 @@
 #include "v2vlp/participants/window_pose_estimator.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -25,8 +26,11 @@ const WindowPoseEstimatorOptions& validated(const WindowPoseEstimatorOptions& o)
   positive(o.window_s, "window_s");
   positive(o.update_period_s, "update_period_s");
   positive(o.compass_white_sigma_rad, "compass_white_sigma_rad");
+  positive(o.compass_period_s, "compass_period_s");
+  positive(o.max_heading_residual_factor, "max_heading_residual_factor");
   positive(o.heading_bias_prior_sigma_rad, "heading_bias_prior_sigma_rad");
   positive(o.max_chi2_per_dof, "max_chi2_per_dof");
+  positive(o.max_position_sigma_m, "max_position_sigma_m");
   if (!(std::isfinite(o.warm_start_max_age_s) && o.warm_start_max_age_s >= 0.0))
     throw std::invalid_argument("WindowPoseEstimatorOptions.warm_start_max_age_s must be finite and >= 0");
   if (o.min_window_readings < 1) throw std::invalid_argument("WindowPoseEstimatorOptions.min_window_readings must be >= 1");
@@ -156,6 +160,14 @@ bool WindowPoseEstimator::accept(const WindowEstimator::Result& r, const char* m
     ++stats_.poor_fit;
     return false;
   }
+  // The worst axis of the position covariance: readings near the noise floor fit a pose 100 m
+  // away about as well as the true one, and say so through a covariance of metres.
+  const Eigen::Matrix2d cov = r.covariance.topLeftCorner<2, 2>();
+  const double worst_var = 0.5 * cov.trace() + std::sqrt(0.25 * std::pow(cov(0, 0) - cov(1, 1), 2) + cov(0, 1) * cov(0, 1));
+  if (!(worst_var <= options_.max_position_sigma_m * options_.max_position_sigma_m)) {
+    ++stats_.uncertain;
+    return false;
+  }
   RelativePoseEstimate e;
   e.time_s = t;
   e.ego_station_id = ego;
@@ -185,39 +197,78 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
       break;
     --first;
   }
-  WindowProblem problem;
-  std::vector<BeaconSample> ego_beacons, nb_beacons;
-  for (std::size_t k = first; k < n.instants.size(); ++k) {
-    const Instant& i = n.instants[k];
-    BeaconSample eb, nb;
-    eb.time_s = nb.time_s = i.time_s;
-    eb.yaw = i.rx_yaw;
-    nb.yaw = i.tx_yaw;
-    if (k > first) {
-      // The odometry is in world axes from the compass: back into the previous instant's body frame.
-      const Instant& p = n.instants[k - 1];
-      eb.displacement = rot(-p.rx_yaw) * (i.rx_odometry - p.rx_odometry);
-      nb.displacement = rot(-p.tx_yaw) * (i.tx_odometry - p.tx_odometry);
+  // Both vehicles' motion from the pseudo-beacons of instants [from, end).
+  auto beacons_from = [&](std::size_t from, std::vector<BeaconSample>* ego_b, std::vector<BeaconSample>* nb_b) {
+    ego_b->clear();
+    nb_b->clear();
+    for (std::size_t k = from; k < n.instants.size(); ++k) {
+      const Instant& i = n.instants[k];
+      BeaconSample eb, nb;
+      eb.time_s = nb.time_s = i.time_s;
+      eb.yaw = i.rx_yaw;
+      nb.yaw = i.tx_yaw;
+      if (k > from) {
+        // The odometry is in world axes from the compass: back into the previous instant's body frame.
+        const Instant& p = n.instants[k - 1];
+        eb.displacement = rot(-p.rx_yaw) * (i.rx_odometry - p.rx_odometry);
+        nb.displacement = rot(-p.tx_yaw) * (i.tx_odometry - p.tx_odometry);
+      }
+      ego_b->push_back(eb);
+      nb_b->push_back(nb);
     }
-    ego_beacons.push_back(eb);
-    nb_beacons.push_back(nb);
-    problem.observations.insert(problem.observations.end(), i.readings.begin(), i.readings.end());
+  };
+  // One compass reading per compass_period_s, interpolated to every instant: counted once each,
+  // the white noise per pseudo-beacon is sigma x sqrt(instants per reading).
+  auto white_per_instant = [&](std::size_t from) {
+    const double span = t_ref - n.instants[from].time_s;
+    const double instants = static_cast<double>(n.instants.size() - from);
+    const double readings = std::min(instants, 1.0 + span / options_.compass_period_s);
+    return options_.compass_white_sigma_rad * std::sqrt(instants / readings);
+  };
+  // The smoothing polynomial must explain the headings to within the compass noise; a turn it
+  // cannot follow (a sharp one, SUMO's kinks at junctions) gets a cubic, then a window halved
+  // until it does (at most twice): an unmodelled heading change costs more than fewer readings.
+  std::vector<BeaconSample> ego_beacons, nb_beacons;
+  LocalTrajectory::Options topt = options_.trajectory;
+  std::optional<LocalTrajectory> ego_opt, nb_opt;
+  for (int halvings = 0;;) {
+    beacons_from(first, &ego_beacons, &nb_beacons);
+    ego_opt.emplace(ego_beacons, t_ref, topt);
+    nb_opt.emplace(nb_beacons, t_ref, topt);
+    const double limit = options_.max_heading_residual_factor * white_per_instant(first);
+    if (std::max(ego_opt->heading_residual_rms(), nb_opt->heading_residual_rms()) <= limit) break;
+    if (topt.heading_polynomial_degree < 3) {
+      ++topt.heading_polynomial_degree;
+      continue;
+    }
+    if (halvings == 2) break;
+    ++halvings;
+    topt = options_.trajectory;
+    const double keep_from = t_ref - 0.5 * (t_ref - n.instants[first].time_s);
+    while (first + 1 < n.instants.size() && n.instants[first].time_s < keep_from - kTimeEpsilon) ++first;
   }
+  WindowProblem problem;
+  for (std::size_t k = first; k < n.instants.size(); ++k)
+    problem.observations.insert(problem.observations.end(), n.instants[k].readings.begin(), n.instants[k].readings.end());
   if (static_cast<int>(problem.observations.size()) < options_.min_window_readings) {
     ++stats_.too_few_readings;
     return;
   }
-  const LocalTrajectory ego_motion(ego_beacons, t_ref, options_.trajectory);
-  const LocalTrajectory nb_motion(nb_beacons, t_ref, options_.trajectory);
+  const LocalTrajectory& ego_motion = *ego_opt;
+  const LocalTrajectory& nb_motion = *nb_opt;
+  const double white = white_per_instant(first);
   problem.neighbour = &n.config;
   problem.ego_motion = &ego_motion;
   problem.neighbour_motion = &nb_motion;
   problem.reference_time_s = t_ref;
   const double compass = angle_diff(ego_motion.smoothed_yaw(t_ref), nb_motion.smoothed_yaw(t_ref));
-  // Two compasses' white noise in the relative heading.
-  const double white = std::sqrt(2.0) * options_.compass_white_sigma_rad;
+  // The estimator adds both compasses' white noise (through the smoothing polynomials, as
+  // nuisance states); the prior's own sigma is the relative bias left after learning.
+  problem.compass_white_sigma = white;
   problem.heading_prior_mean = n.bias.prior_mean(compass);
-  problem.heading_prior_sigma = n.bias.prior_sigma(white);
+  problem.heading_prior_sigma = n.bias.sigma_rad();
+  const double compass_white_variance =
+      ego_motion.coefficient_covariance(white)(0, 0) + nb_motion.coefficient_covariance(white)(0, 0);
 
   ++stats_.fits;
   std::optional<WindowEstimator::Result> result;
@@ -234,7 +285,8 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   if (accept(r, "window", t_ref, n.ego_station_id, id, out)) {
     n.previous = Previous{t_ref, r.state, r.alternatives};
     if (r.status == WindowEstimator::Status::ok)
-      n.bias.update(t_ref, compass, problem.heading_prior_sigma, r.state.heading, r.heading_information_from_light);
+      n.bias.update(t_ref, compass, r.heading_prior_sigma, r.state.heading, r.heading_information_from_light,
+                    compass_white_variance);
   } else {
     n.previous.reset();
   }
@@ -257,7 +309,8 @@ void WindowPoseEstimator::estimate_snapshot(std::uint32_t id, Neighbour& n, std:
   problem.reference_time_s = ref.time_s;
   const double compass = angle_diff(ref.rx_yaw, ref.tx_yaw);
   problem.heading_prior_mean = n.bias.prior_mean(compass);
-  problem.heading_prior_sigma = n.bias.prior_sigma(std::sqrt(2.0) * options_.compass_white_sigma_rad);
+  problem.heading_prior_sigma = n.bias.sigma_rad();
+  problem.compass_white_sigma = options_.compass_white_sigma_rad;  // one reading each: sqrt(2) x white
   ++stats_.fits;
   accept(solver_.estimate(problem), "snapshot", ref.time_s, n.ego_station_id, id, out);
 }
@@ -295,6 +348,7 @@ EstimatorStats CompositeEstimator::stats() const {
     sum.no_observations += s.no_observations;
     sum.too_few_readings += s.too_few_readings;
     sum.poor_fit += s.poor_fit;
+    sum.uncertain += s.uncertain;
     sum.stale += s.stale;
   }
   sum.samples = samples_;

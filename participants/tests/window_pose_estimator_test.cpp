@@ -292,7 +292,7 @@ TEST(WindowPoseEstimator, PublishesAtMostOnceEveryUpdatePeriodPerNeighbourAndMet
     }
     // Every fit is one of the counted outcomes.
     const EstimatorStats& s = r.stats;
-    EXPECT_EQ(s.fits, s.solved + s.degenerate + s.not_converged + s.no_observations + s.poor_fit);
+    EXPECT_EQ(s.fits, s.solved + s.degenerate + s.not_converged + s.no_observations + s.poor_fit + s.uncertain);
   }
 }
 

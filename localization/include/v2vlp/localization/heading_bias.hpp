@@ -25,9 +25,11 @@ class RelativeHeadingBias {
 
   // One window: the compass relative heading used as its prior (c - bias_rad() at the time, with
   // prior sigma `prior_sigma_used`), the window's estimate psi_hat and the light-only heading
-  // information. Returns true when the observation was used.
+  // information; compass_white_variance: the variance of c's white part (both compasses,
+  // smoothed), which the observation of the bias carries beside the light's. Returns true when
+  // the observation was used.
   bool update(double reference_time_s, double compass_relative_heading, double prior_sigma_used, double psi_hat,
-              double heading_information_from_light);
+              double heading_information_from_light, double compass_white_variance = 0.0);
 
   // The prior for the next window: mean c - beta_hat, sigma sqrt(sigma_beta^2 + white^2).
   double prior_mean(double compass_relative_heading) const;

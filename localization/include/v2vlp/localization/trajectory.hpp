@@ -6,7 +6,9 @@
 // bias cancels in the heading *changes* the window needs; the white noise does not, so the
 // headings are smoothed by a least-squares polynomial in time (a quadratic over about a second
 // of driving is exact for constant yaw acceleration and averages the white noise down by
-// ~sqrt(n)).
+// ~sqrt(n)). What the smoothing leaves (the fit's coefficient uncertainty) is exposed, with the
+// sensitivity of the relative poses to the coefficients, so that an estimator can carry it as
+// nuisance states instead of treating the heading changes as exact.
 
 #include <Eigen/Core>
 #include <vector>
@@ -47,14 +49,29 @@ class LocalTrajectory {
   double heading_residual_rms() const { return residual_rms_; }
   int beacon_count() const { return static_cast<int>(times_.size()); }
 
+  // Number of heading polynomial coefficients c_0..c_{terms-1} (powers of t - t_ref).
+  int heading_terms() const { return static_cast<int>(coeffs_.size()); }
+  // Covariance of the fitted coefficients when each compass reading carries white noise of
+  // this standard deviation [rad]: sigma^2 (A^T A)^-1. c_0 is the smoothed heading at t_ref.
+  Eigen::MatrixXd coefficient_covariance(double compass_white_sigma_rad) const;
+  // d relative_pose(t) / d c_j for j = 1..terms-1 (c_0 rotates the whole window and leaves the
+  // relative poses unchanged): rows x, y, yaw; one column per coefficient. The yaw row is exact
+  // ((t - t_ref)^j); the position rows follow the integration of the displacements, linear
+  // between beacons (the arc's own dependence on the heading change is second order).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> relative_pose_jacobian(double t) const;
+
  private:
   Pose2 integrated_pose(double t) const;  // in the frame of the first beacon's smoothed pose
+  Eigen::Matrix<double, 2, Eigen::Dynamic> integrated_position_jacobian(double t) const;
   double t_ref_;
   double yaw0_ = 0.0;                       // unwrap origin
   Eigen::VectorXd coeffs_;                  // smoothed yaw - yaw0_ as a polynomial of (t - t_ref)
   std::vector<double> times_;
   std::vector<Eigen::Vector2d> positions_;  // centre positions in the frame of the first beacon
   Pose2 ref_pose_;                          // integrated pose at t_ref
+  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> position_jacobians_;  // d positions_ / d c_j, j >= 1
+  Eigen::Matrix<double, 2, Eigen::Dynamic> ref_position_jacobian_;
+  Eigen::MatrixXd unit_covariance_;         // (A^T A)^-1 in powers of (t - t_ref)
   double residual_rms_ = 0.0;
 };
 

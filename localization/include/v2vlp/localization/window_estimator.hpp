@@ -8,6 +8,12 @@
 // Eigen's Levenberg-Marquardt from several starts. A compass prior on the relative heading
 // closes the problem when the geometry alone does not (a single light, no turn).
 //
+// The compasses' white noise: the heading changes inside the window come from each vehicle's
+// smoothing polynomial, whose coefficients are uncertain. With a compass white sigma given, the
+// coefficients c_1.. of both vehicles are nuisance states of the fit, with the polynomial fits'
+// covariance as their prior (jointly with the heading prior, to which c_0 contributes): the
+// light may correct them, and the reported covariance includes what they leave unknown.
+//
 // The same estimator on one instant is the snapshot mode: a light cluster (seed 002: several
 // LEDs at different mounts/boresights) or a multi-face receiver (seed 004: several differently
 // oriented photodiodes) determines the position without any rotation.
@@ -50,9 +56,14 @@ struct WindowProblem {
   std::vector<RssObservation> observations;
   double reference_time_s = 0.0;
   // Compass prior on the relative heading: mean (neighbour minus ego, any learned bias removed)
-  // and standard deviation [rad]. sigma <= 0 or infinite: no prior.
+  // and standard deviation [rad]. sigma <= 0 or infinite: no prior. With compass_white_sigma > 0
+  // this sigma is the part the compasses' white noise does not explain (the relative bias): the
+  // smoothed white noise of both c_0 is added by the estimator.
   double heading_prior_mean = 0.0;
   double heading_prior_sigma = 0.0;
+  // White noise of one compass reading of either vehicle [rad]. 0: the trajectories' heading
+  // changes are taken as exact (no nuisance states).
+  double compass_white_sigma = 0.0;
 };
 
 class WindowEstimator {
@@ -98,6 +109,10 @@ class WindowEstimator {
     // the position marginalised) [1/rad^2]: ~0 on a straight road, large through a turn. This is
     // what lets a RelativeHeadingBias learn the compasses' bias.
     double heading_information_from_light = 0.0;
+    // Standard deviation of the prior on the relative heading as used (bias and both compasses'
+    // smoothed white noise) [rad]; infinite without a prior.
+    double heading_prior_sigma = std::numeric_limits<double>::infinity();
+    int nuisance_states = 0;  // heading polynomial coefficients fitted beside x, y, heading
     std::string message;
   };
 
@@ -110,7 +125,8 @@ class WindowEstimator {
   Result estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts = {}) const;
 
   // Cramer-Rao bound of the same model at a given true state: (J^T W J + prior)^-1, rows and
-  // columns x, y, heading. Infinite diagonal when the information is singular.
+  // columns x, y, heading (the nuisance states marginalised, the truth's at zero). Infinite
+  // diagonal when the information is singular.
   Eigen::Matrix3d crlb(const WindowProblem& problem, const RelativeState& truth) const;
 
   // The model's noiseless reading for one observation at a state, or the noise offset when no

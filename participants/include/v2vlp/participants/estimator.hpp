@@ -52,6 +52,7 @@ struct EstimatorStats {
   std::uint64_t no_observations = 0;   // no usable reading in the window
   std::uint64_t too_few_readings = 0;  // window below min_window_readings: not fitted
   std::uint64_t poor_fit = 0;          // chi-square per degree of freedom above the limit
+  std::uint64_t uncertain = 0;         // position sigma above the limit: no fix worth publishing
   std::uint64_t stale = 0;             // older than the newest instant of its neighbour
 };
 

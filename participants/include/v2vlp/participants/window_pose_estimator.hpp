@@ -18,8 +18,12 @@
 //     a per-neighbour RelativeHeadingBias, which learns from each window.
 //   - "snapshot": the newest instant alone, when it holds >= min_snapshot_readings readings of the
 //     neighbour (a light cluster of seed 002, a multi-face receiver of seed 004).
-// A pose is published when the status is ok or ambiguous and the fit explains the readings
-// (chi-square per degree of freedom <= max_chi2_per_dof); every other outcome is counted.
+// A pose is published when the status is ok or ambiguous, the fit explains the readings
+// (chi-square per degree of freedom <= max_chi2_per_dof) and its position is known to
+// max_position_sigma_m; every other outcome is counted.
+//
+// Each vehicle's headings in the window are smoothed by a polynomial (LocalTrajectory) whose
+// coefficients, uncertain by the compass white noise, the estimator carries as nuisance states.
 
 #include <cstdint>
 #include <deque>
@@ -55,10 +59,15 @@ struct WindowPoseEstimatorOptions {
   // 0.5 A/W photodiodes, 10 MHz bandwidth, each RSS averaged over 12 preamble symbols (issue 6's
   // default sensors).
   ShotThermalParams receiver_noise = default_receiver_noise();
-  // White noise of one compass reading [rad] (0.5 deg). The relative heading of two vehicles
-  // carries two of them: the prior's white part is sqrt(2) x this (the smoothing over the window
-  // reduces it further, which the prior ignores: conservative).
+  // White noise of one compass reading [rad] (0.5 deg). The window estimator carries what the
+  // smoothing of each vehicle's headings leaves of it as nuisance states (WindowProblem).
   double compass_white_sigma_rad = 0.008726646259971648;  // 0.5 deg
+  // One compass reading per beacon: 20 Hz, the bridge's default beacon rate. The instants in
+  // between carry interpolated headings, not new readings.
+  double compass_period_s = 0.05;
+  // The headings must fit the smoothing polynomial within this many compass sigmas (RMS): a
+  // white-noise fit leaves <= 1; a turn the polynomial cannot follow leaves several degrees.
+  double max_heading_residual_factor = 2.0;
   // Spread of the relative compass bias before any light [rad]: two vehicles' constant biases of
   // 0.5 deg each, sqrt(2) x 0.5 deg.
   double heading_bias_prior_sigma_rad = 0.012341341494884351;  // sqrt(2) * 0.5 deg
@@ -70,6 +79,10 @@ struct WindowPoseEstimatorOptions {
   // the default fan, and a final fit this poor is not published (poor_fit). With correct weights
   // the statistic is ~1 +- sqrt(2/dof); 4 is far outside that for any window of >= 10 readings.
   double max_chi2_per_dof = 4.0;
+  // A pose whose position standard deviation along its worst axis exceeds this is no fix: not
+  // published (counted as uncertain). A lane is 3.5 m wide; beyond 1 m the pose cannot say which
+  // lane the neighbour drives in, and the fit is usually a far basin of noise-floor readings.
+  double max_position_sigma_m = 1.0;
   // Memory bound per neighbour: the oldest instants beyond this are dropped (100 Hz x 1 s with
   // a wide margin for faster sensors).
   int max_instants = 1000;
