@@ -1,6 +1,7 @@
 // Time of one window update of the windowed estimator: a 1 s window at 100 Hz of two tail lights
 // seen by one front photodiode (202 readings), warm-started from the previous estimate as a
-// tracking service does, and cold-started from the default fan of starts.
+// tracking service does, and cold-started from the default fan of starts; with the compasses'
+// white noise modelled (4 nuisance states, as the localization service runs it) or not.
 #include <benchmark/benchmark.h>
 
 #include "../localization/tests/window_sim.hpp"
@@ -27,7 +28,7 @@ struct Fixture {
     s.neighbour_motion = nb;
     return s;
   }
-  explicit Fixture(bool multiface)
+  explicit Fixture(bool multiface, bool white = false)
       : s(make(multiface)), ego(s.beacons(s.ego_motion), s.t_ref), nb(s.beacons(s.neighbour_motion), s.t_ref),
         est(s.ego, testing::default_noise_night()) {
     Rng rng(1);
@@ -39,23 +40,24 @@ struct Fixture {
     p.reference_time_s = s.t_ref;
     p.heading_prior_mean = s.truth().heading;
     p.heading_prior_sigma = deg_to_rad(0.5);
+    p.compass_white_sigma = white ? deg_to_rad(0.5) : 0.0;
   }
 };
 
 void BM_WindowUpdateWarmStart(benchmark::State& state) {
-  Fixture f(state.range(0) != 0);
+  Fixture f(state.range(0) != 0, state.range(1) != 0);
   const RelativeState start = f.s.truth();
   for (auto _ : state) benchmark::DoNotOptimize(f.est.estimate(f.p, {start}));
   state.counters["readings"] = static_cast<double>(f.p.observations.size());
 }
-BENCHMARK(BM_WindowUpdateWarmStart)->Arg(0)->Arg(1)->ArgNames({"multiface"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowUpdateWarmStart)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"multiface", "white"})->Unit(benchmark::kMicrosecond);
 
 void BM_WindowUpdateColdStart(benchmark::State& state) {
-  Fixture f(state.range(0) != 0);
+  Fixture f(state.range(0) != 0, state.range(1) != 0);
   for (auto _ : state) benchmark::DoNotOptimize(f.est.estimate(f.p));
   state.counters["readings"] = static_cast<double>(f.p.observations.size());
 }
-BENCHMARK(BM_WindowUpdateColdStart)->Arg(0)->Arg(1)->ArgNames({"multiface"})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WindowUpdateColdStart)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"multiface", "white"})->Unit(benchmark::kMicrosecond);
 
 void BM_TrajectoryFromBeacons(benchmark::State& state) {
   Fixture f(false);

@@ -141,59 +141,120 @@ Eigen::VectorXd prior_residuals(const WindowEstimator::Prepared& p, const StateV
   return p.prior_sqrt_info * e;
 }
 
-// Residuals for Eigen's LM: normalised readings through a Huber loss (as the square root of
-// twice the loss, so that a least-squares solver minimises the robust cost), and the prior.
-struct WindowFunctor : Eigen::DenseFunctor<double> {
+// Huber: rho(r) = r^2/2 (|r| <= k), k|r| - k^2/2 beyond. As a residual for least squares:
+// sign(r) sqrt(2 rho), whose derivative is `scale` times r's.
+void robust(double r, double k, double* out, double* scale) {
+  const double a = std::abs(r);
+  if (a <= k) {
+    *out = r;
+    *scale = 1.0;
+  } else {
+    const double t = std::sqrt(2.0 * k * a - k * k);
+    *out = std::copysign(t, r);
+    *scale = k / t;
+  }
+}
+
+// Residuals for Eigen's LM over the pose (x, y, heading) with the nuisance states at zero and
+// the heading prior's marginal: normalised readings through the Huber loss, and the prior. The
+// nuisance states join afterwards (refine_with_nuisance): they are small, nearly linear and
+// well constrained by their prior, and a 3-column QR per LM iteration is 5x cheaper than 7.
+struct PoseFunctor : Eigen::DenseFunctor<double> {
   const WindowEstimator::Prepared& p;
   double huber;
-  WindowFunctor(const WindowEstimator::Prepared& prep, double huber_threshold)
-      : Eigen::DenseFunctor<double>(prep.dim(), static_cast<int>(prep.rows.size()) + prep.prior_rows()),
+  PoseFunctor(const WindowEstimator::Prepared& prep, double huber_threshold)
+      : Eigen::DenseFunctor<double>(3, static_cast<int>(prep.rows.size()) + (prep.has_prior ? 1 : 0)),
         p(prep), huber(huber_threshold) {}
-
-  // Huber: rho(r) = r^2/2 (|r| <= k), k|r| - k^2/2 beyond; residual sign(r) sqrt(2 rho).
-  void robust(double r, double* out, double* scale) const {
-    const double a = std::abs(r);
-    if (a <= huber) {
-      *out = r;
-      *scale = 1.0;
-    } else {
-      const double t = std::sqrt(2.0 * huber * a - huber * huber);
-      *out = std::copysign(t, r);
-      *scale = huber / t;
-    }
-  }
 
   int operator()(const InputType& xd, ValueType& f) const {
     const StateVec x = xd;
-    const StateTrig st(x, p.ne, p.nn);
+    const StateTrig st(x, 0, 0);
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double s;
-      robust((predict_row(r, st, nullptr) - r.z) / r.sigma, &f[i], &s);
+      robust((predict_row(r, st, nullptr) - r.z) / r.sigma, huber, &f[i], &s);
     }
-    if (p.prior_rows() > 0) f.tail(p.prior_rows()) = prior_residuals(p, x);
+    if (p.has_prior) f[nr] = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
     return 0;
   }
 
   int df(const InputType& xd, JacobianType& j) const {
     const StateVec x = xd;
-    const StateTrig st(x, p.ne, p.nn);
+    const StateTrig st(x, 0, 0);
     GradRow g;
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double out, s;
-      robust((predict_row(r, st, &g) - r.z) / r.sigma, &out, &s);
+      robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &out, &s);
       j.row(i) = g * (s / r.sigma);
     }
-    if (p.prior_rows() > 0) {
-      j.bottomRows(p.prior_rows()).setZero();
-      j.bottomRightCorner(p.prior_rows(), p.dim() - p.prior_offset) = p.prior_sqrt_info;
-    }
+    if (p.has_prior) j.row(nr) << 0.0, 0.0, 1.0 / p.prior_sigma;
     return 0;
   }
 };
+
+// Robust cost (sum of 2 rho over the readings, plus the prior's squares) at a full state.
+double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber) {
+  const StateTrig st(x, p.ne, p.nn);
+  double c = 0.0;
+  for (const auto& r : p.rows) {
+    double out, s;
+    robust((predict_row(r, st, nullptr) - r.z) / r.sigma, huber, &out, &s);
+    c += out * out;
+  }
+  if (p.prior_rows() > 0) c += prior_residuals(p, x).squaredNorm();
+  return c;
+}
+
+// Gauss-Newton on the full state (pose and nuisance) from the pose fit, on the normal equations
+// of the robust residuals, halving a step that does not lower the cost. Two steps reach the
+// minimum to far below the noise: the nuisance states are nearly linear and start at their
+// prior mean.
+StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, double huber, int* evaluations) {
+  constexpr int kSteps = 3;
+  double cost = robust_cost(p, x, huber);
+  const int n = p.dim();
+  for (int step = 0; step < kSteps; ++step) {
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+    const StateTrig st(x, p.ne, p.nn);
+    GradRow g;
+    for (const auto& r : p.rows) {
+      double out, s;
+      robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &out, &s);
+      const GradRow gr = g * (s / r.sigma);
+      h.selfadjointView<Eigen::Lower>().rankUpdate(gr.transpose());
+      b += gr.transpose() * out;
+    }
+    h = h.selfadjointView<Eigen::Lower>();
+    if (p.prior_rows() > 0) {
+      const int k = n - p.prior_offset;
+      h.bottomRightCorner(k, k) += p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
+      b.tail(k) += p.prior_sqrt_info.transpose() * prior_residuals(p, x);
+    }
+    ++*evaluations;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
+    if (ldlt.info() != Eigen::Success) break;
+    const Eigen::VectorXd delta = -ldlt.solve(b);
+    if (!delta.allFinite()) break;
+    bool lowered = false;
+    for (double f = 1.0; f > 1e-3; f *= 0.5) {
+      StateVec trial = x + f * delta;
+      const double c = robust_cost(p, trial, huber);
+      ++*evaluations;
+      if (c <= cost) {
+        lowered = c < cost;
+        x = trial;
+        cost = c;
+        break;
+      }
+    }
+    if (!lowered) break;
+  }
+  return x;
+}
 
 // Information matrix J^T J of the normalised (non-robust) residuals at x, and their chi-square.
 // with_prior = false: the readings alone.
@@ -494,11 +555,8 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     // basin already fits better than one where half the readings are predicted dark.
     starts = default_starts(problem, prep);
     std::vector<std::pair<double, RelativeState>> scored;
-    for (const auto& st : starts) {
-      double chi2 = 0.0;
-      information(prep, state_vector(st, dim), &chi2);
-      scored.push_back({chi2, st});
-    }
+    for (const auto& st : starts)
+      scored.push_back({robust_cost(prep, state_vector(st, dim), std::numeric_limits<double>::infinity()), st});
     const std::size_t keep = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(options_.refined_starts));
     std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(keep), scored.end(),
                       [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -517,23 +575,27 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     bool converged;
   };
   std::vector<Minimum> minima;
+  constexpr double kNoLoss = std::numeric_limits<double>::infinity();  // robust_cost without Huber: chi-square
   for (const auto& s : starts) {
-    WindowFunctor f(prep, options_.huber_threshold);
-    Eigen::LevenbergMarquardt<WindowFunctor> lm(f);
+    PoseFunctor f(prep, options_.huber_threshold);
+    Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
     lm.setMaxfev(options_.max_function_evaluations);
     lm.setXtol(1e-10);  // relative step: 1 um at 10 m, far below any noise
     lm.setFtol(1e-10);
     lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
-    Eigen::VectorXd xd = state_vector(s, dim);
-    const auto status = lm.minimize(xd);
+    Eigen::VectorXd pose(3);
+    pose << s.position.x(), s.position.y(), s.heading;
+    const auto status = lm.minimize(pose);
     res.evaluations += static_cast<int>(lm.nfev());
-    StateVec x = xd;
+    if (!pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) continue;
+    StateVec x = StateVec::Zero(dim);
+    x.head<3>() = pose;
+    if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
     x[2] = wrap_pi(x[2]);
     if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
     const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
                            status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
-    double chi2 = 0.0;
-    information(prep, x, &chi2);
+    const double chi2 = robust_cost(prep, x, kNoLoss);
     // Merge starts that reached the same minimum.
     const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) {
       return (m.x.head<2>() - x.head<2>()).norm() < 1e-3 && std::abs(wrap_pi(m.x[2] - x[2])) < 1e-4;
