@@ -73,6 +73,25 @@ Eigen::Matrix2d rot(double a) {
 
 Eigen::Vector2d perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }  // J v: a quarter turn
 
+// Rotation by a small angle (the nuisance states turn headings by well under a degree): Taylor
+// series to the 7th order, exact to 3e-13 below 0.1 rad and 3x cheaper than sincos; beyond that,
+// sincos.
+Eigen::Matrix2d small_rot(double a) {
+  if (!(std::abs(a) < 0.1)) return rot(a);
+  const double a2 = a * a;
+  const double c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0));
+  const double s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
+  return (Eigen::Matrix2d() << c, -s, s, c).finished();
+}
+
+// Dot product of the first n entries (n <= 3): the nuisance blocks are tiny and of run-time size.
+template <typename A, typename B>
+double head_dot(const A& a, const B& b, int offset, int n) {
+  double d = 0.0;
+  for (int j = 0; j < n; ++j) d += a[j] * b[offset + j];
+  return d;
+}
+
 // The state's rotation, computed once per evaluation rather than once per reading.
 struct StateTrig {
   StateVec x;
@@ -89,14 +108,13 @@ double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st,
   Eigen::Matrix2d r_eps = r.ego_rot_t;
   Eigen::Vector2d ego_pos = r.ego_pos, led_pos = r.led_in_nb_ref, led_dir_nb = r.led_dir_in_nb_ref;
   if (st.ne > 0) {
-    const auto a = st.x.segment(3, st.ne);
-    ego_pos += r.ego_pos_jac.leftCols(st.ne) * a;
-    r_eps = rot(-(r.ego_yaw_jac.head(st.ne) * a)(0, 0)) * r_eps;
+    for (int j = 0; j < st.ne; ++j) ego_pos += r.ego_pos_jac.col(j) * st.x[3 + j];
+    r_eps = small_rot(-head_dot(r.ego_yaw_jac, st.x, 3, st.ne)) * r_eps;
   }
   if (st.nn > 0) {
-    const auto b = st.x.segment(3 + st.ne, st.nn);
-    led_pos += r.led_pos_jac.leftCols(st.nn) * b;
-    led_dir_nb = rot((r.led_yaw_jac.head(st.nn) * b)(0, 0)) * led_dir_nb;
+    const int o = 3 + st.ne;
+    for (int j = 0; j < st.nn; ++j) led_pos += r.led_pos_jac.col(j) * st.x[o + j];
+    led_dir_nb = small_rot(head_dot(r.led_yaw_jac, st.x, o, st.nn)) * led_dir_nb;
   }
   const Eigen::Vector2d led_rot = st.r_psi * led_pos;
   const Eigen::Vector2d u = st.x.head<2>() + led_rot - ego_pos;  // ego centre at t_k -> LED, reference axes
@@ -239,6 +257,8 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
     if (ldlt.info() != Eigen::Success) break;
     const Eigen::VectorXd delta = -ldlt.solve(b);
     if (!delta.allFinite()) break;
+    // A step below 1 um and 1 urad changes nothing a reading can tell: converged.
+    if (delta.lpNorm<Eigen::Infinity>() < 1e-6) break;
     bool lowered = false;
     for (double f = 1.0; f > 1e-3; f *= 0.5) {
       StateVec trial = x + f * delta;
@@ -257,8 +277,10 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
 }
 
 // Information matrix J^T J of the normalised (non-robust) residuals at x, and their chi-square.
-// with_prior = false: the readings alone.
-Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2, bool with_prior = true) {
+// light (optional): the same without the prior on the heading (the nuisance states' own prior
+// kept), for the heading information that the light carries.
+Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2,
+                            Eigen::MatrixXd* light = nullptr) {
   const int n = p.dim();
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   double c = 0.0;
@@ -271,11 +293,17 @@ Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& 
     h.selfadjointView<Eigen::Lower>().rankUpdate(gn.transpose());
   }
   h = h.selfadjointView<Eigen::Lower>();
+  if (light) *light = h;
   if (p.prior_rows() > 0) {
     c += prior_residuals(p, x).squaredNorm();
-    if (with_prior) {
-      const int k = n - p.prior_offset;
-      h.bottomRightCorner(k, k) += p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
+    const int k = n - p.prior_offset;
+    const Eigen::MatrixXd prior_info = p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
+    h.bottomRightCorner(k, k) += prior_info;
+    const int kn = n - 3;  // nuisance states
+    if (light && kn > 0) {
+      // Their marginal prior: the nuisance block of the prior covariance, inverted.
+      const Eigen::MatrixXd nuisance_cov = prior_info.inverse().bottomRightCorner(kn, kn);
+      light->bottomRightCorner(kn, kn) += nuisance_cov.inverse();
     }
   }
   if (chi2) *chi2 = c;
@@ -622,17 +650,11 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
-  const Eigen::MatrixXd h = information(prep, best.x, nullptr);
+  Eigen::MatrixXd h_light;
+  const Eigen::MatrixXd h = information(prep, best.x, nullptr, &h_light);
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
     // the heading prior left out; every other state (position, nuisance) marginalised.
-    Eigen::MatrixXd h_light = information(prep, best.x, nullptr, false);
-    const int k = dim - 3;
-    if (k > 0) {
-      const Eigen::MatrixXd block_cov =
-          (prep.prior_sqrt_info.transpose() * prep.prior_sqrt_info).inverse().bottomRightCorner(k, k);
-      h_light.bottomRightCorner(k, k) += block_cov.inverse();
-    }
     std::vector<int> others;
     for (int i = 0; i < dim; ++i)
       if (i != 2) others.push_back(i);
