@@ -339,6 +339,7 @@ int run_demo(int argc, char** argv) {
     files.poses_path = spec.dir + "/poses.csv";
     files.truth_path = spec.dir + "/truth.csv";
     files.links_path = spec.dir + "/links.csv";
+    files.gnss_path = spec.dir + "/gnss.csv";  // the gnss_diff baseline
     files.plot_dir = spec.scenario + "/" + spec.fleet;
     done.push_back(files);
   }

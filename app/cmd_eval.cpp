@@ -31,6 +31,11 @@ Inputs (columns found by name):
              heading degrees clockwise from north)
   links.csv  time_s,ego_station_id,neighbour_station_id: one row per time step and pair with
              a visible LED->photodiode link; without it coverage is reported as null
+  gnss.csv   time_s,station_id,east_m,north_m: each vehicle's simulated GNSS fix (the bridge
+             writes it); needs links.csv. Adds the baseline method gnss_diff: at each pair's
+             link instants (at most 10 per second) the neighbour's fix minus the ego's, both
+             interpolated in time, rotated into the ego's body frame with the ego's TRUE
+             heading from truth.csv (the baseline gets the heading for free)
 
 Per method: count (poses with a position that matched the truth), coverage, median, p95 and
 RMSE of the error, error versus true range (bins), share of ambiguous outputs, and when the
@@ -50,7 +55,7 @@ malformed header, required column missing), an output cannot be written, or a ba
 }  // namespace
 
 static int run_eval(int argc, char** argv) {
-  std::string poses, truth, links, scenario = "scenario", fleet = "fleet", out = "eval";
+  std::string poses, truth, links, gnss, scenario = "scenario", fleet = "fleet", out = "eval";
   long long ego = -1;
   ev::Options options;
   po::options_description opts("Options");
@@ -59,6 +64,7 @@ static int run_eval(int argc, char** argv) {
       ("poses", po::value(&poses), "poses.csv (required)")
       ("truth", po::value(&truth), "truth.csv (required)")
       ("links", po::value(&links), "links.csv (optional: coverage)")
+      ("gnss", po::value(&gnss), "gnss.csv (optional, needs --links: the gnss_diff baseline)")
       ("scenario", po::value(&scenario)->default_value(scenario), "scenario name in the report")
       ("fleet-name", po::value(&fleet)->default_value(fleet), "fleet name in the report")
       ("out", po::value(&out)->default_value(out), "output directory (created if needed)")
@@ -80,6 +86,10 @@ static int run_eval(int argc, char** argv) {
     std::cerr << "v2vlp eval: --poses and --truth are required (see v2vlp eval --help)\n";
     return 2;
   }
+  if (!gnss.empty() && links.empty()) {
+    std::cerr << "v2vlp eval: --gnss needs --links (gnss_diff is computed at the link instants)\n";
+    return 2;
+  }
   if (vm.count("ego") && (ego < 0 || ego > std::numeric_limits<std::uint32_t>::max())) {
     std::cerr << "v2vlp eval: --ego must be a station id in [0, 4294967295]\n";
     return 2;
@@ -97,6 +107,7 @@ static int run_eval(int argc, char** argv) {
   files.poses_path = poses;
   files.truth_path = truth;
   if (!links.empty()) files.links_path = links;
+  if (!gnss.empty()) files.gnss_path = gnss;
   if (vm.count("ego")) files.top_view_ego = static_cast<std::uint32_t>(ego);
 
   ev::Report report;

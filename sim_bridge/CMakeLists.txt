@@ -10,6 +10,7 @@ add_library(v2vlp_sim_bridge
   src/geometry.cpp
   src/fleets.cpp
   src/optics.cpp
+  src/gnss.cpp
   src/traffic.cpp
   src/libsumo_simulation.cpp
   src/libtraci_simulation.cpp

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -73,6 +74,60 @@ SubsetStats subset_stats(const std::vector<const MatchedPose*>& poses) {
   return s;
 }
 
+// Link instants are multiples of the 10 ms sample period read back from six decimals: a
+// spacing this close to gnss_diff_period_s counts as the period.
+constexpr double kThinningSlackS = 1e-9;
+
+// The gnss_diff outputs of a run (see evaluate.hpp), as pose rows (line 0: computed, not read).
+std::vector<PoseRow> gnss_diff_rows(const RunInput& run, const Options& options, const TruthTrajectories& truth,
+                                    RunResult& out) {
+  // The fixes are interpolated with the truth's rules (linear, not across gaps); a fix has no heading.
+  std::vector<TruthRow> fix_rows;
+  fix_rows.reserve(run.gnss->rows.size());
+  for (const GnssRow& g : run.gnss->rows) fix_rows.push_back({g.line, g.time_s, g.station, g.east_m, g.north_m, 0.0});
+  const TruthTrajectories fixes(fix_rows, options.truth);
+
+  std::map<PairKey, std::vector<double>> instants;
+  for (const LinkRow& l : run.links->rows)
+    if (l.ego != l.neighbour) instants[{l.ego, l.neighbour}].push_back(l.time_s);
+  std::vector<PoseRow> rows;
+  for (auto& [pair, times] : instants) {
+    std::sort(times.begin(), times.end());
+    double last = -std::numeric_limits<double>::infinity();
+    for (const double t : times) {
+      if (t - last < options.gnss_diff_period_s - kThinningSlackS) continue;  // also drops duplicates
+      last = t;
+      ++out.gnss_diff_instants;
+      const auto ego_fix = fixes.at(pair.first, t), nb_fix = fixes.at(pair.second, t);
+      if (ego_fix.status != TruthTrajectories::Status::ok || nb_fix.status != TruthTrajectories::Status::ok) {
+        ++out.gnss_diff_without_fix;
+        continue;
+      }
+      const auto ego_truth = truth.at(pair.first, t);
+      if (ego_truth.status != TruthTrajectories::Status::ok) {
+        ++out.gnss_diff_without_heading;
+        continue;
+      }
+      Pose2 frame;  // the ego as GNSS places it, turned by its true heading
+      frame.position = ego_fix.pose.position;
+      frame.yaw = ego_truth.pose.yaw;
+      const Eigen::Vector2d rel = frame.to_body(nb_fix.pose.position);
+      PoseRow p;
+      p.time_s = t;
+      p.ego = pair.first;
+      p.neighbour = pair.second;
+      p.has_position = true;
+      p.x_forward_m = rel.x();
+      p.y_left_m = rel.y();
+      p.range_m = rel.norm();
+      p.method = "gnss_diff";
+      p.status = "ok";
+      rows.push_back(std::move(p));
+    }
+  }
+  return rows;
+}
+
 }  // namespace
 
 void Options::validate() const {
@@ -84,6 +139,7 @@ void Options::validate() const {
   require_positive(active_zone_lanes, "active_zone_lanes");
   require_positive(active_zone_range_m, "active_zone_range_m");
   require_positive(range_bin_m, "range_bin_m");
+  require_positive(gnss_diff_period_s, "gnss_diff_period_s");
 }
 
 RunInput load_run(const RunFiles& files) {
@@ -93,6 +149,7 @@ RunInput load_run(const RunFiles& files) {
   in.poses = read_poses_file(files.poses_path);
   in.truth = read_truth_file(files.truth_path);
   if (files.links_path) in.links = read_links_file(*files.links_path);
+  if (files.gnss_path) in.gnss = read_gnss_file(*files.gnss_path);
   in.plot_dir = files.plot_dir;
   in.top_view_ego = files.top_view_ego;
   return in;
@@ -122,8 +179,28 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     out.link_rows = run.links->rows.size();
     for (const auto& e : run.links->errors) out.rejected.push_back(e);
   }
+  const std::string run_name = "run '" + run.scenario + "/" + run.fleet + "'";
+  if (run.gnss) {
+    if (!run.links)
+      throw std::invalid_argument(run_name + ": gnss.csv needs links.csv (gnss_diff is computed at the link instants)");
+    for (const PoseRow& p : run.poses.rows)
+      if (p.method == "gnss_diff")
+        throw std::invalid_argument(run_name + ": " + run.poses.source + ":" + std::to_string(p.line) +
+                                    " is a gnss_diff pose while gnss.csv is given: one source per method");
+    out.gnss_source = run.gnss->source;
+    out.gnss_rows = run.gnss->rows.size();
+    for (const auto& e : run.gnss->errors) out.rejected.push_back(e);
+  }
 
   const TruthTrajectories truth(run.truth.rows, options.truth);
+  // The recorded poses, plus the gnss_diff outputs when there is gnss.csv.
+  std::vector<PoseRow> with_gnss;
+  if (run.gnss) {
+    with_gnss = run.poses.rows;
+    const std::vector<PoseRow> g = gnss_diff_rows(run, options, truth, out);
+    with_gnss.insert(with_gnss.end(), g.begin(), g.end());
+  }
+  const std::vector<PoseRow>& pose_rows = run.gnss ? with_gnss : run.poses.rows;
   const double zone_half_width = options.active_zone_half_width_m();
   const auto in_zone = [&](const Eigen::Vector2d& rel) {
     return rel.norm() <= options.active_zone_range_m && std::abs(rel.y()) <= zone_half_width;
@@ -148,7 +225,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   // Methods in report order, each with its per-pair sorted pose times (for coverage).
   std::map<std::string, MethodResult> methods;
   std::map<std::string, std::map<PairKey, std::vector<double>>> pose_times;
-  for (const PoseRow& p : run.poses.rows) {
+  for (const PoseRow& p : pose_rows) {
     auto [it, fresh] = methods.try_emplace(p.method);
     if (fresh) it->second.method = p.method;
     MethodResult& m = it->second;
@@ -238,7 +315,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     m.all = subset_stats(all);
     // Every valid row is an output of the method, matched or not.
     std::size_t ambiguous = 0;
-    for (const PoseRow& p : run.poses.rows)
+    for (const PoseRow& p : pose_rows)
       if (p.method == name && p.status == "ambiguous") ++ambiguous;
     m.all.outputs = m.rows;
     m.all.ambiguous_share = share(ambiguous, m.rows);
@@ -278,9 +355,12 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   });
 
   if (!out.top_view_ego) {
-    std::map<std::uint32_t, std::size_t> per_ego;
+    // Chosen by the recorded poses: gnss_diff has an output at nearly every link instant and
+    // would pick the ego with the most links instead. It decides only when it is all there is.
+    std::map<std::uint32_t, std::size_t> per_ego, per_ego_gnss;
     for (const auto& mp : out.matched)
-      if (mp.has_position) ++per_ego[mp.ego];
+      if (mp.has_position) ++(mp.method == "gnss_diff" ? per_ego_gnss : per_ego)[mp.ego];
+    if (per_ego.empty()) per_ego = per_ego_gnss;
     std::size_t best = 0;
     for (const auto& [ego, n] : per_ego)
       if (n > best) {  // strict: the lowest id wins a tie

@@ -183,6 +183,27 @@ Table<LinkRow> read_links(std::istream& in, const std::string& source) {
   return t;
 }
 
+Table<GnssRow> read_gnss(std::istream& in, const std::string& source) {
+  CsvReader r = open_reader(in, source);
+  const std::size_t c_time = require(r, "time_s"), c_station = require(r, "station_id"),
+                    c_east = require(r, "east_m"), c_north = require(r, "north_m");
+  Table<GnssRow> t;
+  t.source = source;
+  std::map<std::pair<std::uint32_t, double>, std::size_t> seen;  // (station, time) -> line
+  read_rows(r, t, [&](const CsvRow& row) {
+    GnssRow g;
+    g.line = row.line;
+    g.time_s = r.finite(row, c_time);
+    g.station = static_cast<std::uint32_t>(r.integer(row, c_station, 0, kMaxStation));
+    g.east_m = r.finite(row, c_east);
+    g.north_m = r.finite(row, c_north);
+    const auto [it, fresh] = seen.emplace(std::make_pair(g.station, g.time_s), g.line);
+    if (!fresh) r.fail(row, c_time, "duplicate of line " + std::to_string(it->second) + " (same station_id and time_s)");
+    return g;
+  });
+  return t;
+}
+
 Table<PoseRow> read_poses_file(const std::string& path) {
   return read_file(path, [](std::istream& in, const std::string& s) { return read_poses(in, s); });
 }
@@ -191,6 +212,9 @@ Table<TruthRow> read_truth_file(const std::string& path) {
 }
 Table<LinkRow> read_links_file(const std::string& path) {
   return read_file(path, [](std::istream& in, const std::string& s) { return read_links(in, s); });
+}
+Table<GnssRow> read_gnss_file(const std::string& path) {
+  return read_file(path, [](std::istream& in, const std::string& s) { return read_gnss(in, s); });
 }
 
 }  // namespace v2vlp::evaluation

@@ -75,6 +75,12 @@ Json inputs_json(const RunResult& r) {
   j["pose_rows"] = r.pose_rows;
   j["truth_rows"] = r.truth_rows;
   j["link_rows"] = r.links_source.empty() ? Json(nullptr) : Json(r.link_rows);
+  const bool gnss = !r.gnss_source.empty();
+  j["gnss"] = gnss ? Json(r.gnss_source) : Json(nullptr);
+  j["gnss_rows"] = gnss ? Json(r.gnss_rows) : Json(nullptr);
+  j["gnss_diff_instants"] = gnss ? Json(r.gnss_diff_instants) : Json(nullptr);
+  j["gnss_diff_without_fix"] = gnss ? Json(r.gnss_diff_without_fix) : Json(nullptr);
+  j["gnss_diff_without_heading"] = gnss ? Json(r.gnss_diff_without_heading) : Json(nullptr);
   j["rejected_rows"] = r.rejected.size();
   j["unmatched_poses"] = r.unmatched();
   j["unmatched_outside_truth_span"] = r.unmatched_outside_span;
@@ -87,6 +93,13 @@ Json inputs_json(const RunResult& r) {
   j["top_view_ego"] = r.top_view_ego ? Json(*r.top_view_ego) : Json(nullptr);
   return j;
 }
+
+// The gnss_diff baseline, in report.json's definitions and report.md's method description.
+constexpr const char* kGnssDiffDefinition =
+    "baseline from gnss.csv: at the link instants of links.csv, at most one per gnss_diff_period_s per pair, the "
+    "neighbour's simulated GNSS fix minus the ego's (each interpolated linearly in time to the instant), rotated "
+    "into the ego's body frame with the ego's TRUE heading from truth.csv, so this baseline gets the heading for "
+    "free; an instant without a fix of either vehicle gives no output";
 
 Json definitions_json(const Options& o) {
   Json d;
@@ -108,6 +121,7 @@ Json definitions_json(const Options& o) {
   d["error_over_crlb"] = "median of error / crlb_m";
   d["candidate_correct_share"] = "share of outputs with candidate_correct = 1";
   d["nees_mean"] = "mean of e^T C^-1 e over poses with a positive-definite covariance (2 when consistent)";
+  d["gnss_diff"] = kGnssDiffDefinition;
   return d;
 }
 
@@ -119,6 +133,7 @@ Json settings_json(const Options& o) {
   s["active_zone_half_width_m"] = number(o.active_zone_half_width_m());
   s["active_zone_range_m"] = number(o.active_zone_range_m);
   s["range_bin_m"] = number(o.range_bin_m);
+  s["gnss_diff_period_s"] = number(o.gnss_diff_period_s);
   s["truth_max_gap_s"] = number(o.truth.max_gap_s);
   s["truth_time_tolerance_s"] = number(o.truth.time_tolerance_s);
   return s;
@@ -184,11 +199,19 @@ std::string report_markdown(const Report& report) {
      << "with a pose within ±" << o.coverage_window_s << " s (– without links.csv). Active zone: true range ≤ "
      << o.active_zone_range_m << " m and |y| ≤ " << o.active_zone_half_width_m() << " m (" << o.active_zone_lanes
      << " lanes of " << o.lane_width_m << " m). – means not available.\n";
+  bool gnss = false;
+  for (const RunResult& r : report.runs) gnss = gnss || !r.gnss_source.empty();
+  if (gnss)
+    md << "\nMethod gnss_diff: " << kGnssDiffDefinition << " (gnss_diff_period_s = " << o.gnss_diff_period_s
+       << " s).\n";
   for (const RunResult& r : report.runs) {
     md << "\n## " << r.scenario << " / " << r.fleet << "\n\n" << run_table_markdown(r);
     md << "\nInputs: " << r.pose_rows << " pose rows (" << r.poses_source << "), " << r.truth_rows << " truth rows ("
        << r.truth_source << ")";
     if (r.link_instants) md << ", " << *r.link_instants << " link instants (" << r.links_source << ")";
+    if (!r.gnss_source.empty())
+      md << ", " << r.gnss_rows << " GNSS fixes (" << r.gnss_source << "; " << r.gnss_diff_instants
+         << " gnss_diff instants, " << r.gnss_diff_without_fix << " without a fix)";
     md << "; " << r.rejected.size() << " rows rejected; " << r.unmatched() << " poses without truth ("
        << r.unmatched_outside_span << " outside its span, " << r.unmatched_in_gap << " in gaps, "
        << r.unmatched_unknown_station << " unknown station, " << r.unmatched_self << " neighbour = ego).\n";

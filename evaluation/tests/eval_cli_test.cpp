@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "fixture.hpp"
@@ -68,6 +69,33 @@ TEST(EvalCli, ExitsWithTwoWhenAnInputCannotBeRead) {
   EXPECT_NE(header.err.find("bad_truth.csv:1: field 'heading_deg'"), std::string::npos) << header.err;
   EXPECT_EQ(run_cli({"eval", "--truth", f.truth}).exit_status, 2);
   EXPECT_EQ(run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--range-bin", "0"}).exit_status, 2);
+}
+
+TEST(EvalCli, AddsTheGnssDiffBaselineFromGnssCsvAndNeedsLinksForIt) {
+  test::ScratchDir dir;
+  const std::string poses = dir.write("poses.csv", test::poses_csv({}));
+  const std::string truth = dir.write("truth.csv", test::truth_csv());
+  const std::string links = dir.write("links.csv", test::gnss_links_csv());
+  const std::string gnss = dir.write("gnss.csv", test::gnss_csv() + "0.1,2,1,\n");
+  const std::string out = dir.path("out");
+  const auto r = run_cli({"eval", "--poses", poses, "--truth", truth, "--links", links, "--gnss", gnss, "--scenario",
+                          "known", "--fleet-name", "single", "--out", out, "--no-plots"});
+  // The malformed GNSS row is named and rejected (exit 1); the other fixes are evaluated.
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find(gnss + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("field 'north_m'"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("| gnss_diff | 10 |"), std::string::npos) << r.out;  // gnss_diff_test.cpp has the by-hand values
+  std::ifstream in(out + "/report.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scenarios"]["known"]["single"]["inputs"]["gnss"].get<std::string>(), gnss);
+
+  const auto no_links = run_cli({"eval", "--poses", poses, "--truth", truth, "--gnss", gnss, "--out", out});
+  EXPECT_EQ(no_links.exit_status, 2);
+  EXPECT_NE(no_links.err.find("--gnss needs --links"), std::string::npos) << no_links.err;
+  const auto missing = run_cli({"eval", "--poses", poses, "--truth", truth, "--links", links, "--gnss",
+                                dir.path("absent.csv"), "--out", out});
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("absent.csv: cannot open"), std::string::npos) << missing.err;
 }
 
 TEST(EvalCli, HelpDescribesTheInputsAndExitStatus) {

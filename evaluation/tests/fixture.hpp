@@ -113,6 +113,38 @@ inline std::string links_csv() {
   return s.str();
 }
 
+// GNSS of the gnss_diff tests: fixes every 0.05 s over [0, 2.6] s (past the truth's end at
+// 2 s) = the analytic centre + an error linear in time, so that interpolating between fixes is
+// exact: ego (1, t - 0.5) m, every neighbour (-2 t, 1.5) m. The neighbour's fix minus the ego's
+// is then off by (-1 - 2 t, 2 - t): an error of sqrt(5 (1 + t^2)) m in any frame. The ego has
+// no fix in (0.4, 0.95) s: a gap wider than the truth's max_gap_s of 0.5 s.
+inline Eigen::Vector2d gnss_error(std::uint32_t station, double t) {
+  return station == 1 ? Eigen::Vector2d(1.0, t - 0.5) : Eigen::Vector2d(-2.0 * t, 1.5);
+}
+inline std::string gnss_csv() {
+  std::ostringstream s;
+  s << "time_s,station_id,east_m,north_m\n";
+  for (int k = 0; k <= 52; ++k) {
+    const double t = 0.05 * k;
+    for (std::uint32_t station : {1u, 2u, 4u}) {
+      if (station == 1 && k > 8 && k < 19) continue;  // the ego's gap: no fix at 0.45 .. 0.9 s
+      const Eigen::Vector2d c = (station == 1 ? Eigen::Vector2d::Zero() : neighbour_centre(station, t)) + gnss_error(station, t);
+      s << num(t) << "," << station << "," << num(c.x()) << "," << num(c.y()) << "\n";
+    }
+  }
+  return s.str();
+}
+// Link instants of the gnss_diff tests: pair (1, 2) every 0.01 s over [0, 1] s and once at
+// 2.5 s (after the truth's end), pair (1, 4) every 0.01 s over [0, 0.3] s, one duplicate row.
+inline std::string gnss_links_csv() {
+  std::ostringstream s;
+  s << "time_s,ego_station_id,neighbour_station_id\n";
+  for (int k = 0; k <= 100; ++k) s << num(0.01 * k) << ",1,2\n";
+  for (int k = 0; k <= 30; ++k) s << num(0.01 * k) << ",1,4\n";
+  s << num(0.2) << ",1,4\n" << num(2.5) << ",1,2\n";
+  return s.str();
+}
+
 // A scratch directory removed with everything in it.
 class ScratchDir {
  public:

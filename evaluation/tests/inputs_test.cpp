@@ -1,9 +1,10 @@
-// Reading poses.csv, truth.csv and links.csv: each malformed row is rejected with a message
+// Reading poses.csv, truth.csv, links.csv and gnss.csv: each malformed row is rejected with a message
 // naming the file, the line and the field, and every good row around it is kept.
 #include "v2vlp/evaluation/inputs.hpp"
 
 #include <gtest/gtest.h>
 
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -152,6 +153,45 @@ TEST(ReadLinks, KeepsGoodRowsAndNamesTheBadField) {
   ASSERT_EQ(t.rows.size(), 2u);
   ASSERT_EQ(t.errors.size(), 1u);
   EXPECT_NE(t.errors[0].find("links.csv:3: field 'neighbour_station_id'"), std::string::npos) << t.errors[0];
+}
+
+TEST(ReadGnss, KeepsGoodRowsAndNamesFileLineAndFieldOfEachBadOne) {
+  std::istringstream in(
+      "time_s,station_id,east_m,north_m\n"
+      "0,1,10.5,-2.25\n"
+      "0,1,11,-2\n"        // duplicate (station, time)
+      "0,2,abc,1\n"        // not a number
+      "0,3,1,inf\n"        // not finite
+      "x,4,1,1\n"          // bad time
+      "0,-5,1,1\n"         // negative station id
+      "0,6,1\n"            // too few fields
+      "0.05,1,10.75,-2.5\n");
+  const auto t = read_gnss(in, "gnss.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0].line, 2u);
+  EXPECT_EQ(t.rows[0].station, 1u);
+  EXPECT_EQ(t.rows[0].east_m, 10.5);
+  EXPECT_EQ(t.rows[0].north_m, -2.25);
+  EXPECT_EQ(t.rows[1].line, 9u);
+  EXPECT_EQ(t.rows[1].time_s, 0.05);
+  const char* where[] = {"gnss.csv:3: field 'time_s': duplicate of line 2", "gnss.csv:4: field 'east_m'",
+                         "gnss.csv:5: field 'north_m'", "gnss.csv:6: field 'time_s'",
+                         "gnss.csv:7: field 'station_id'", "gnss.csv:8: field 'north_m'"};
+  ASSERT_EQ(t.errors.size(), std::size(where));
+  for (std::size_t i = 0; i < std::size(where); ++i)
+    EXPECT_NE(t.errors[i].find(where[i]), std::string::npos) << t.errors[i];
+}
+
+TEST(ReadGnss, ThrowsInputErrorNamingAMissingColumn) {
+  std::istringstream in("time_s,station_id,east_m\n0,1,2\n");
+  try {
+    read_gnss(in, "gnss.csv");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("gnss.csv:1: field 'north_m'"), std::string::npos) << e.what();
+  }
+  const test::ScratchDir dir;
+  EXPECT_THROW(read_gnss_file(dir.path("absent.csv")), InputError);
 }
 
 }  // namespace

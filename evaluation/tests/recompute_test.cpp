@@ -1,4 +1,5 @@
-// The report's numbers can be recomputed from poses.csv and truth.csv alone: this test writes
+// The report's numbers can be recomputed from poses.csv and truth.csv alone (gnss_diff: from
+// gnss.csv, truth.csv and links.csv): this test writes
 // the files, runs the evaluation from them, and recomputes the median, RMSE and count per
 // method with its own small parser and its own interpolation (unwrapped headings in
 // degrees rather than yaw differences), then compares with report.json as written.
@@ -115,6 +116,90 @@ TEST(Recompute, MedianRmseAndCountOfTheReportFollowFromTheCsvFiles) {
     EXPECT_NEAR(mj.at("median_m").get<double>(), median, kRecomputeTolerance);
     EXPECT_NEAR(mj.at("rmse_m").get<double>(), std::sqrt(sq / static_cast<double>(n)), kRecomputeTolerance);
   }
+}
+
+TEST(Recompute, GnssDiffFiguresOfTheReportFollowFromTheGnssTruthAndLinksFiles) {
+  test::ScratchDir dir;
+  // GNSS fixes every 0.05 s: the analytic centres plus random-walk errors (metres, as GNSS);
+  // links of pairs (1, 2) and (1, 4) at random 10 ms instants.
+  std::mt19937 rng(20240612);
+  std::normal_distribution<double> step(0.0, 0.3);
+  std::bernoulli_distribution visible(0.7);
+  std::ostringstream gnss;
+  gnss << "time_s,station_id,east_m,north_m\n";
+  std::map<std::uint32_t, Eigen::Vector2d> walk{{1u, Eigen::Vector2d::Zero()}, {2u, Eigen::Vector2d::Zero()}, {4u, Eigen::Vector2d::Zero()}};
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.05 * k;
+    for (std::uint32_t station : {1u, 2u, 4u}) {
+      walk.at(station) += Eigen::Vector2d(step(rng), step(rng));
+      const Eigen::Vector2d c = (station == 1 ? Eigen::Vector2d::Zero() : test::neighbour_centre(station, t)) + walk[station];
+      gnss << test::num(t) << "," << station << "," << test::num(c.x()) << "," << test::num(c.y()) << "\n";
+    }
+  }
+  std::ostringstream links;
+  links << "time_s,ego_station_id,neighbour_station_id\n";
+  for (int k = 0; k < 200; ++k)
+    for (std::uint32_t nb : {2u, 4u})
+      if (visible(rng)) links << test::num(0.01 * k) << ",1," << nb << "\n";
+  const std::string poses = dir.write("poses.csv", test::poses_csv({}));
+  const std::string truth = dir.write("truth.csv", test::truth_csv());
+  const std::string links_path = dir.write("links.csv", links.str());
+  const std::string gnss_path = dir.write("gnss.csv", gnss.str());
+
+  RunFiles files;
+  files.scenario = "recompute";
+  files.fleet = "single";
+  files.poses_path = poses;
+  files.truth_path = truth;
+  files.links_path = links_path;
+  files.gnss_path = gnss_path;
+  const Options options;
+  const auto written = write_report(evaluate({load_run(files)}, options), dir.path("out"), false);
+  std::ifstream report_in(written.report_json);
+  const auto report = nlohmann::json::parse(report_in);
+  const auto& g = report.at("scenarios").at("recompute").at("single").at("methods").at("gnss_diff");
+
+  // Independent recomputation, following the documented definition.
+  std::map<std::uint32_t, std::vector<Sample>> tracks, fixes;
+  const auto truth_rows = split_file(truth);
+  for (std::size_t i = 1; i < truth_rows.size(); ++i) {
+    const auto& f = truth_rows[i];
+    tracks[static_cast<std::uint32_t>(std::stoul(f[1]))].push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4])});
+  }
+  const auto gnss_rows = split_file(gnss_path);
+  for (std::size_t i = 1; i < gnss_rows.size(); ++i) {
+    const auto& f = gnss_rows[i];
+    fixes[static_cast<std::uint32_t>(std::stoul(f[1]))].push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), 0.0});
+  }
+  std::map<std::uint32_t, std::vector<double>> instants;  // neighbour -> link times (ego is 1)
+  const auto link_rows = split_file(links_path);
+  for (std::size_t i = 1; i < link_rows.size(); ++i) instants[static_cast<std::uint32_t>(std::stoul(link_rows[i][2]))].push_back(std::stod(link_rows[i][0]));
+  std::vector<double> errors;
+  for (auto& [nb, times] : instants) {
+    std::sort(times.begin(), times.end());
+    double last = -1e9;
+    for (const double t : times) {
+      if (t - last < options.gnss_diff_period_s - 1e-9) continue;  // at most one per 0.1 s
+      last = t;
+      double ee, en, ey, ne, nn, ny, fe, fn, fy, ge, gn, gy;
+      ASSERT_TRUE(truth_at(tracks[1], t, ee, en, ey) && truth_at(tracks[nb], t, ne, nn, ny));
+      ASSERT_TRUE(truth_at(fixes[1], t, fe, fn, fy) && truth_at(fixes[nb], t, ge, gn, gy));
+      // The fixes' difference turned by the ego's TRUE heading, against the true relative position.
+      const double de = ge - fe, dn = gn - fn, te = ne - ee, tn = nn - en;
+      const double fwd = std::cos(ey) * de + std::sin(ey) * dn, left = -std::sin(ey) * de + std::cos(ey) * dn;
+      const double tfwd = std::cos(ey) * te + std::sin(ey) * tn, tleft = -std::sin(ey) * te + std::cos(ey) * tn;
+      errors.push_back(std::hypot(fwd - tfwd, left - tleft));
+    }
+  }
+  ASSERT_GT(errors.size(), 30u);
+  std::sort(errors.begin(), errors.end());
+  const std::size_t n = errors.size();
+  const double median = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
+  double sq = 0.0;
+  for (double v : errors) sq += v * v;
+  EXPECT_EQ(g.at("count").get<std::size_t>(), n);
+  EXPECT_NEAR(g.at("median_m").get<double>(), median, kRecomputeTolerance);
+  EXPECT_NEAR(g.at("rmse_m").get<double>(), std::sqrt(sq / static_cast<double>(n)), kRecomputeTolerance);
 }
 
 }  // namespace

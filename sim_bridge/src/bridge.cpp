@@ -30,6 +30,7 @@ void BridgeConfig::validate() const {
   non_negative(compass_bias_sigma_deg, "compass_bias_sigma_deg");
   non_negative(odometry_speed_sigma_mps, "odometry_speed_sigma_mps");
   non_negative(odometry_accel_density, "odometry_accel_density");
+  gnss.validate();
   if (first_station_id == 0) throw std::invalid_argument("first_station_id must be >= 1 (0 is reserved)");
   optics.validate();
 }
@@ -46,6 +47,10 @@ struct VehicleState {
   VehicleConfig config;
   Rng rng;
   CompassNoise compass;
+  Rng gnss_rng;  // a stream of its own: the other sensors' draws do not depend on GNSS
+  GaussMarkovGnss gnss;
+  bool has_fix = false;
+  double fix_time = 0.0;
   bool present = false;    // on the network after the current step
   bool has_prev = false;   // also at the previous step, with continuous motion in between
   Pose2 prev_pose, pose;
@@ -55,11 +60,16 @@ struct VehicleState {
   Pose2 beacon_pose;
   double beacon_time = 0.0;
 
-  VehicleState(Rng r, const CompassNoise& c) : rng(std::move(r)), compass(c) {}
+  VehicleState(Rng r, const CompassNoise& c, Rng g, const GnssNoiseParams& gp)
+      : rng(std::move(r)), compass(c), gnss_rng(std::move(g)), gnss(gp, gnss_rng) {}
 };
 
-Rng vehicle_rng(std::uint64_t seed, std::uint32_t station_id) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), station_id, 0x76326c70u};
+// One stream per (seed, station, sensor); the salt tells the streams apart.
+constexpr std::uint32_t kSensorsSalt = 0x76326c70u;  // compass, odometry, photodiodes
+constexpr std::uint32_t kGnssSalt = 0x676e7373u;     // GNSS
+
+Rng vehicle_rng(std::uint64_t seed, std::uint32_t station_id, std::uint32_t salt) {
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), station_id, salt};
   return Rng(seq);
 }
 
@@ -99,9 +109,10 @@ struct Bridge::Impl {
     VehicleDescription d = traffic.describe(id);
     const std::uint32_t station = next_station_id++;
     station_ids[id] = station;
-    Rng rng = vehicle_rng(config.seed, station);
+    Rng rng = vehicle_rng(config.seed, station, kSensorsSalt);
     const CompassNoise compass(deg_to_rad(config.compass_bias_sigma_deg), deg_to_rad(config.compass_white_sigma_deg), rng);
-    VehicleState& v = vehicles.emplace(id, VehicleState(std::move(rng), compass)).first->second;
+    VehicleState& v = vehicles.emplace(id, VehicleState(std::move(rng), compass, vehicle_rng(config.seed, station, kGnssSalt),
+                                                        config.gnss)).first->second;
     v.station_id = station;
     v.description = d;
     v.config = config.vehicle_config ? config.vehicle_config(d, station) : default_vehicle_config(config.fleet, d, station);
@@ -162,6 +173,15 @@ struct Bridge::Impl {
       v.beacon_time = s;
       ++counters.beacons;
       emit([&](BridgeSink& sink) { sink.on_beacon(b); });
+
+      // The GNSS error evolves over the time since the previous fix (also across a teleport:
+      // it belongs to the receiver, not to the motion).
+      const Eigen::Vector2d p = v.gnss.fix(pose.position, v.has_fix ? s - v.fix_time : 0.0, v.gnss_rng);
+      v.has_fix = true;
+      v.fix_time = s;
+      const GnssFix fix{s, v.station_id, p.x(), p.y(), config.gnss.sigma_m};
+      ++counters.gnss_fixes;
+      emit([&](BridgeSink& sink) { sink.on_gnss_fix(fix); });
     }
   }
 

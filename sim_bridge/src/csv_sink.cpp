@@ -56,6 +56,7 @@ CsvSink::CsvSink(const std::string& dir) : dir_(dir) {
   open(beacons_, "beacons.csv", "time_s,station_id,heading_deg,disp_forward_m,disp_left_m");
   open(photodiode_, "photodiode.csv", "time_s,rx_station_id,detector_id,tx_station_id,led_id,rss_w");
   open(truth_, "truth.csv", "time_s,station_id,east_m,north_m,heading_deg");
+  open(gnss_, "gnss.csv", "time_s,station_id,east_m,north_m");
 }
 
 CsvSink::~CsvSink() {
@@ -108,12 +109,18 @@ void CsvSink::on_ground_truth(const GroundTruth& g) {
                g.pose.position.y(), g.heading_deg);
 }
 
+void CsvSink::on_gnss_fix(const GnssFix& f) {
+  if (gnss_.f == nullptr) return;
+  std::fprintf(gnss_.f, "%.6f,%u,%.10g,%.10g\n", f.time_s, f.station_id, f.east_m, f.north_m);
+}
+
 void CsvSink::finish() {
   if (finished_) return;
   finished_ = true;
   close(beacons_);
   close(photodiode_);
   close(truth_);
+  close(gnss_);
   const std::string stations_path = (std::filesystem::path(dir_) / "stations.csv").string();
   std::ofstream st(stations_path);
   st << "station_id,sumo_id,vehicle_type,vehicle_class,appeared_s,disappeared_s\n";

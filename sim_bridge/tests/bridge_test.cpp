@@ -71,6 +71,8 @@ struct Recorder : BridgeSink {
   std::vector<Beacon> beacons;
   std::vector<PhotodiodeSample> samples;
   std::vector<GroundTruth> truth;
+  std::vector<GnssFix> fixes;
+  void on_gnss_fix(const GnssFix& f) override { fixes.push_back(f); }
   void on_vehicle_appeared(const VehicleAppeared& e) override { appeared.push_back(e); log.push_back("appeared"); }
   void on_vehicle_disappeared(const VehicleDisappeared& e) override { disappeared.push_back(e); log.push_back("disappeared"); }
   void on_beacon(const Beacon& b) override { beacons.push_back(b); }
@@ -83,6 +85,7 @@ BridgeConfig noiseless() {
   c.compass_white_sigma_deg = c.compass_bias_sigma_deg = 0.0;
   c.odometry_speed_sigma_mps = c.odometry_accel_density = 0.0;
   c.optics.noise = false;
+  c.gnss.sigma_m = 0.0;
   return c;
 }
 
@@ -228,6 +231,66 @@ TEST(Bridge, SamplesAt100HzBetweenStepsWithPosesInterpolated) {
   EXPECT_EQ(tail_light_samples[1], 96);
 }
 
+TEST(Bridge, MakesOneGnssFixPerBeaconAtTheTruePositionWhenNoiseless) {
+  ScriptedTraffic traffic;
+  traffic.motions["a"] = straight(0.0, 0.0, 0.3, 10.0);
+  traffic.motions["b"] = straight(20.0, 5.0, -1.0, 8.0);
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  bridge.run_until(2.0);
+  ASSERT_EQ(rec.fixes.size(), rec.beacons.size());
+  EXPECT_EQ(bridge.counters().gnss_fixes, rec.fixes.size());
+  for (std::size_t i = 0; i < rec.fixes.size(); ++i) {
+    const GnssFix& f = rec.fixes[i];
+    EXPECT_EQ(f.station_id, rec.beacons[i].station_id);
+    EXPECT_DOUBLE_EQ(f.time_s, rec.beacons[i].time_s);
+    const bool is_a = f.station_id == bridge.station_id("a");
+    const Pose2 truth = *(is_a ? straight(0.0, 0.0, 0.3, 10.0) : straight(20.0, 5.0, -1.0, 8.0))(f.time_s);
+    EXPECT_NEAR(f.east_m, truth.position.x(), kExactM) << f.time_s;
+    EXPECT_NEAR(f.north_m, truth.position.y(), kExactM) << f.time_s;
+    EXPECT_EQ(f.sigma_m, 0.0);
+  }
+}
+
+TEST(Bridge, DrawsGnssFromAStreamOfItsOwnThatRepeatsWithTheSeed) {
+  // The same traffic with and without GNSS noise: every other sensor's output is the same draw
+  // for draw, and the GNSS errors repeat with the seed and differ between vehicles.
+  const auto run = [](double gnss_sigma_m) {
+    ScriptedTraffic traffic;
+    traffic.motions["leader"] = straight(10.0, 0.0, 0.0, 10.0);
+    traffic.motions["follower"] = straight(0.0, 0.0, 0.0, 10.0);
+    BridgeConfig c;  // every noise model on
+    c.gnss.sigma_m = gnss_sigma_m;
+    Bridge bridge(traffic, c);
+    Recorder rec;
+    bridge.add_sink(rec);
+    bridge.run_until(2.0);
+    return rec;
+  };
+  const Recorder quiet = run(0.0), noisy = run(1.5), again = run(1.5);
+  ASSERT_EQ(quiet.beacons.size(), noisy.beacons.size());
+  for (std::size_t i = 0; i < quiet.beacons.size(); ++i) {
+    EXPECT_EQ(quiet.beacons[i].heading_deg, noisy.beacons[i].heading_deg);
+    EXPECT_EQ(quiet.beacons[i].disp_forward_m, noisy.beacons[i].disp_forward_m);
+  }
+  ASSERT_EQ(quiet.samples.size(), noisy.samples.size());
+  ASSERT_FALSE(quiet.samples.empty());
+  for (std::size_t i = 0; i < quiet.samples.size(); ++i) EXPECT_EQ(quiet.samples[i].rss_w, noisy.samples[i].rss_w);
+  ASSERT_EQ(noisy.fixes.size(), again.fixes.size());
+  ASSERT_EQ(noisy.fixes.size(), quiet.fixes.size());
+  std::map<std::uint32_t, Eigen::Vector2d> first_error;
+  for (std::size_t i = 0; i < noisy.fixes.size(); ++i) {
+    EXPECT_EQ(noisy.fixes[i].east_m, again.fixes[i].east_m);
+    EXPECT_EQ(noisy.fixes[i].north_m, again.fixes[i].north_m);
+    const Eigen::Vector2d error(noisy.fixes[i].east_m - quiet.fixes[i].east_m, noisy.fixes[i].north_m - quiet.fixes[i].north_m);
+    EXPECT_GT(error.norm(), 0.0);
+    first_error.emplace(noisy.fixes[i].station_id, error);
+  }
+  ASSERT_EQ(first_error.size(), 2u);
+  EXPECT_NE(first_error.begin()->second, first_error.rbegin()->second) << "each vehicle has its own receiver";
+}
+
 TEST(BridgeConfig, RejectsInvalidValuesNamingTheField) {
   ScriptedTraffic traffic;
   BridgeConfig c;
@@ -241,6 +304,14 @@ TEST(BridgeConfig, RejectsInvalidValuesNamingTheField) {
   c = BridgeConfig{};
   c.compass_white_sigma_deg = NAN;
   EXPECT_THROW(Bridge(traffic, c), std::invalid_argument);
+  c = BridgeConfig{};
+  c.gnss.sigma_m = -1.0;
+  try {
+    Bridge b(traffic, c);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gnss.sigma_m"), std::string::npos) << e.what();
+  }
   c = BridgeConfig{};
   c.first_station_id = 0;
   EXPECT_THROW(Bridge(traffic, c), std::invalid_argument);

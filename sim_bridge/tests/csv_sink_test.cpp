@@ -55,6 +55,7 @@ TEST(CsvSink, WritesTheReplayFilesWithTheirExactHeaders) {
     g.pose.position = {10.0, -2.0};
     g.heading_deg = 90.0;
     sink.on_ground_truth(g);
+    sink.on_gnss_fix({0.1, 1, 11.25, -3.5, 1.5});
     sink.on_vehicle_disappeared({2.0, 1, "veh.0", DisappearReason::arrived});
     sink.finish();
   }
@@ -62,6 +63,7 @@ TEST(CsvSink, WritesTheReplayFilesWithTheirExactHeaders) {
   EXPECT_EQ(slurp(dir / "photodiode.csv"),
             "time_s,rx_station_id,detector_id,tx_station_id,led_id,rss_w\n0.110000,2,0,1,1,3.5e-08\n");
   EXPECT_EQ(slurp(dir / "truth.csv"), "time_s,station_id,east_m,north_m,heading_deg\n0.100000,1,10,-2,90\n");
+  EXPECT_EQ(slurp(dir / "gnss.csv"), "time_s,station_id,east_m,north_m\n0.100000,1,11.25,-3.5\n");
   EXPECT_EQ(slurp(dir / "stations.csv"),
             "station_id,sumo_id,vehicle_type,vehicle_class,appeared_s,disappeared_s\n1,veh.0,car,passenger,0.05,2\n");
   const auto fleet = nlohmann::json::parse(slurp(dir / "fleet.json"));

@@ -2,6 +2,7 @@
 //  - 10 s of `highway` through libsumo -> DDS -> one localizer per vehicle -> the recorder ->
 //    the evaluation: poses appear, and the report's figures are those recomputed here from the
 //    run's own poses.csv and truth.csv;
+//  - the gnss_diff baseline from the run's gnss.csv is in the report;
 //  - the bridge through libtraci against a `sumo` server this test starts on a free port;
 //  - bad input (a missing scenario, no server) fails with exit status 2 and writes nothing.
 #include <arpa/inet.h>
@@ -94,7 +95,7 @@ RunResult* DemoCommand::result_ = nullptr;
 TEST_F(DemoCommand, FinishesAndWritesTheReportTheRunFilesAndThePlots) {
   ASSERT_EQ(result_->exit_status, 0) << result_->err;
   for (const char* f : {"report.json", "report.md"}) EXPECT_TRUE(fs::is_regular_file(dir_->path + "/" + f)) << f;
-  for (const char* f : {"poses.csv", "truth.csv", "links.csv", "stations.csv", "fleet.json"})
+  for (const char* f : {"poses.csv", "truth.csv", "links.csv", "gnss.csv", "stations.csv", "fleet.json"})
     EXPECT_TRUE(fs::is_regular_file(run_dir() + "/" + f)) << f;
   // Nothing left under a staging name.
   for (const auto& e : fs::directory_iterator(run_dir()))
@@ -157,6 +158,36 @@ TEST_F(DemoCommand, ReportFiguresEqualThoseRecomputedFromPosesAndTruth) {
     expect_close(m.at("p95_m").get<double>(), quantile_linear(e, 0.95), "p95_m");
     expect_close(m.at("rmse_m").get<double>(), std::sqrt(sum_sq / static_cast<double>(e.size())), "rmse_m");
   }
+}
+
+// gnss_diff: each vehicle's GNSS error is N(0, 1.5 m) per axis, independent between vehicles,
+// so the difference of two is N(0, sqrt(2) 1.5 m = 2.12 m) per axis and its length is Rayleigh
+// distributed with median 2.12 sqrt(2 ln 2) = 2.50 m. With a 10 s correlation time a 10 s run
+// holds only about one independent draw per vehicle pair, so the run's median is that of a few
+// dozen Rayleigh draws at best. The band is the Rayleigh 10.5 % and 93.8 % quantiles (1.0 m and
+// 5.0 m): the median of even five independent pairs leaves it with probability ~1 %, while the
+// mistakes it is there for do not stay inside (no noise: ~0 m; a wrong heading: errors of the
+// 5-50 m ranges; a sigma applied as a variance or twice: medians of 3.8 m and up, caught by the
+// unit tests' tighter checks of the model, not by this band).
+constexpr double kGnssDiffMedianLowM = 1.0;
+constexpr double kGnssDiffMedianHighM = 5.0;
+
+TEST_F(DemoCommand, ReportsTheGnssDiffBaselineWithTheErrorOfTwoVehiclesGnss) {
+  ASSERT_EQ(result_->exit_status, 0) << result_->err;
+  const auto gnss = ev::read_gnss_file(run_dir() + "/gnss.csv");
+  EXPECT_TRUE(gnss.errors.empty()) << gnss.errors.front();
+  ASSERT_FALSE(gnss.rows.empty());
+  const auto report = nlohmann::json::parse(slurp(dir_->path + "/report.json"));
+  const auto& run = report.at("scenarios").at("highway").at("single");
+  ASSERT_TRUE(run.at("methods").contains("gnss_diff")) << "the demo passes gnss.csv to the evaluation";
+  const auto& g = run.at("methods").at("gnss_diff");
+  EXPECT_GT(g.at("count").get<std::size_t>(), 0u);
+  const double median = g.at("median_m").get<double>();
+  EXPECT_GE(median, kGnssDiffMedianLowM);
+  EXPECT_LE(median, kGnssDiffMedianHighM);
+  // One fix per vehicle and beacon (20 Hz) and every output at a link instant with both fixes.
+  EXPECT_EQ(run.at("inputs").at("gnss_diff_without_fix").get<std::size_t>(), 0u);
+  EXPECT_NE(result_->out.find("| gnss_diff |"), std::string::npos) << "in the printed table";
 }
 
 // --- the bridge through libtraci ---

@@ -25,6 +25,13 @@
 //    error / bound; candidate_correct_share: share of candidate_correct = 1; nees_mean: mean
 //    of e^T C^-1 e over poses with a positive-definite covariance (2 for a consistent
 //    estimator). Each only when its columns are in poses.csv, else null.
+//  - gnss_diff (a baseline, only with gnss.csv, which needs links.csv): at the link instants of
+//    each (ego, neighbour) pair, thinned to at most one per gnss_diff_period_s, the
+//    neighbour's GNSS fix minus the ego's (each interpolated linearly in time to the instant,
+//    with the truth's gap rules), rotated into the ego's body frame with the ego's TRUE
+//    heading from truth.csv: this baseline gets the heading for free. An instant without a fix
+//    of either vehicle gives no output (it lowers the coverage). Its error, coverage and every
+//    statistic are then computed as for any method in poses.csv.
 //  - percentiles: see statistics.hpp (linear interpolation between order statistics).
 
 #include <cstddef>
@@ -50,6 +57,9 @@ struct Options {
   double active_zone_lanes = 1.5;     // lateral half-width of the active zone in lane widths
   double active_zone_range_m = 30.0;  // seed 001-style zone: the neighbours that matter
   double range_bin_m = 5.0;
+  // gnss_diff outputs at most one pose per pair this often: 10 Hz, about the other methods'
+  // update rate (the beacon rate is 20 Hz, the photodiode samples 100 Hz).
+  double gnss_diff_period_s = 0.1;
 
   double active_zone_half_width_m() const { return active_zone_lanes * lane_width_m; }
   // Throws std::invalid_argument naming the field when a value is not finite or not > 0.
@@ -64,8 +74,10 @@ struct RunInput {
   Table<PoseRow> poses;
   Table<TruthRow> truth;
   std::optional<Table<LinkRow>> links;
+  std::optional<Table<GnssRow>> gnss;         // adds the gnss_diff method; needs links
   std::string plot_dir;                      // relative to the output directory; "" = the directory itself
-  std::optional<std::uint32_t> top_view_ego;  // default: the ego with the most matched poses
+  std::optional<std::uint32_t> top_view_ego;  // default: the ego with the most matched poses (gnss_diff
+                                              // only when no other method has one)
 };
 
 // The same by file names; load_run reads them (InputError when one cannot be read at all).
@@ -75,6 +87,7 @@ struct RunFiles {
   std::string poses_path;
   std::string truth_path;
   std::optional<std::string> links_path;
+  std::optional<std::string> gnss_path;
   std::string plot_dir;
   std::optional<std::uint32_t> top_view_ego;
 };
@@ -111,7 +124,7 @@ struct RangeBin {
 
 struct MethodResult {
   std::string method;
-  std::size_t rows = 0;              // valid rows of this method in poses.csv
+  std::size_t rows = 0;              // valid rows of this method in poses.csv (gnss_diff: its outputs)
   std::size_t without_position = 0;  // outputs that carried no position
   std::size_t unmatched = 0;         // rows without truth at their time
   SubsetStats all;
@@ -123,8 +136,12 @@ struct RunResult {
   std::string scenario, fleet, plot_dir;
   std::optional<std::uint32_t> top_view_ego;
   std::string poses_source, truth_source, links_source;  // links_source "" without links.csv
-  std::size_t pose_rows = 0, truth_rows = 0, link_rows = 0;
-  std::vector<std::string> rejected;  // one message per rejected row, in poses, truth, links order
+  std::string gnss_source;                               // "" without gnss.csv
+  std::size_t pose_rows = 0, truth_rows = 0, link_rows = 0, gnss_rows = 0;
+  std::vector<std::string> rejected;  // one message per rejected row, in poses, truth, links, gnss order
+  // gnss_diff: link instants after thinning, and those without a GNSS fix of either vehicle
+  // or without the ego's true heading (no output there).
+  std::size_t gnss_diff_instants = 0, gnss_diff_without_fix = 0, gnss_diff_without_heading = 0;
   std::size_t unmatched_outside_span = 0, unmatched_in_gap = 0, unmatched_unknown_station = 0,
               unmatched_self = 0;  // neighbour == ego: not a relative pose
   std::optional<std::size_t> link_instants, active_zone_link_instants;
@@ -144,7 +161,8 @@ struct Report {
 };
 
 // Evaluates every run. Throws std::invalid_argument for invalid options, an empty scenario or
-// fleet name, or the same (scenario, fleet) twice.
+// fleet name, the same (scenario, fleet) twice, gnss without links, or gnss together with
+// gnss_diff rows in poses.csv (two sources of one method).
 Report evaluate(const std::vector<RunInput>& runs, const Options& options);
 RunResult evaluate_run(const RunInput& run, const Options& options);
 

@@ -11,6 +11,8 @@
 //   links.csv  (written by the bridge; optional)
 //     time_s,ego_station_id,neighbour_station_id      (one row per time step and pair with at
 //                                                      least one visible LED->photodiode link)
+//   gnss.csv   (written by the bridge; optional: the gnss_diff baseline)
+//     time_s,station_id,east_m,north_m                (each vehicle's simulated GNSS fix, ENU)
 //
 // Columns are found by name; unknown columns are ignored.
 
@@ -67,6 +69,14 @@ struct LinkRow {
   std::uint32_t neighbour = 0;
 };
 
+struct GnssRow {
+  std::size_t line = 0;
+  double time_s = 0.0;
+  std::uint32_t station = 0;
+  double east_m = 0.0;
+  double north_m = 0.0;
+};
+
 template <class Row>
 struct Table {
   std::string source;               // file name as given, used in messages
@@ -81,10 +91,13 @@ Table<PoseRow> read_poses(std::istream& in, const std::string& source);
 // Truth rows with a (station_id, time_s) already seen are rejected as duplicates.
 Table<TruthRow> read_truth(std::istream& in, const std::string& source);
 Table<LinkRow> read_links(std::istream& in, const std::string& source);
+// GNSS rows with a (station_id, time_s) already seen are rejected as duplicates.
+Table<GnssRow> read_gnss(std::istream& in, const std::string& source);
 
 // Same from a file; InputError also when it cannot be opened.
 Table<PoseRow> read_poses_file(const std::string& path);
 Table<TruthRow> read_truth_file(const std::string& path);
 Table<LinkRow> read_links_file(const std::string& path);
+Table<GnssRow> read_gnss_file(const std::string& path);
 
 }  // namespace v2vlp::evaluation

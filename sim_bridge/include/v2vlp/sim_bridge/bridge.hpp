@@ -14,6 +14,7 @@
 #include "v2vlp/localization/noise.hpp"
 #include "v2vlp/localization/vehicle.hpp"
 #include "v2vlp/sim_bridge/fleets.hpp"
+#include "v2vlp/sim_bridge/gnss.hpp"
 #include "v2vlp/sim_bridge/optics.hpp"
 #include "v2vlp/sim_bridge/traffic.hpp"
 
@@ -54,6 +55,15 @@ struct Beacon {
   double length_m = 0.0, width_m = 0.0;
 };
 
+// One vehicle's simulated GNSS fix of its centre (for the gnss_diff baseline; no DDS topic),
+// made at each beacon time.
+struct GnssFix {
+  double time_s = 0.0;
+  std::uint32_t station_id = 0;
+  double east_m = 0.0, north_m = 0.0;  // ENU [m]: true centre + Gauss-Markov error
+  double sigma_m = 0.0;                // stationary standard deviation per axis
+};
+
 struct PhotodiodeSample {
   double time_s = 0.0;
   std::uint32_t rx_station_id = 0, detector_id = 0, tx_station_id = 0, led_id = 0;
@@ -70,13 +80,15 @@ struct GroundTruth {
 };
 
 // Receives the bridge's output. Every handler defaults to doing nothing. Within one step the
-// order is: appeared, beacons and samples in time order, ground truth, disappeared, step end.
+// order is: appeared, beacons and samples in time order (each beacon followed by that
+// vehicle's GNSS fix), ground truth, disappeared, step end.
 class BridgeSink {
  public:
   virtual ~BridgeSink() = default;
   virtual void on_vehicle_appeared(const VehicleAppeared&) {}
   virtual void on_vehicle_disappeared(const VehicleDisappeared&) {}
   virtual void on_beacon(const Beacon&) {}
+  virtual void on_gnss_fix(const GnssFix&) {}
   virtual void on_photodiode_sample(const PhotodiodeSample&) {}
   virtual void on_ground_truth(const GroundTruth&) {}
   virtual void on_step_end(double /*time_s*/) {}
@@ -93,6 +105,10 @@ struct BridgeConfig {
   // Odometry (issue 6): speed sigma and accelerometer noise density (150 ug/sqrt(Hz)).
   double odometry_speed_sigma_mps = 0.02;
   double odometry_accel_density = 150e-6 * 9.80665;  // m/s^2/sqrt(Hz)
+  // GNSS (issue 6, for the gnss_diff baseline): 1.5 m per axis, Gauss-Markov with 10 s
+  // correlation time, per vehicle; drawn from a random stream of its own, so that the other
+  // sensors' draws do not depend on it.
+  GnssNoiseParams gnss;
   std::uint64_t seed = 1;            // every random draw derives from it
   // Station ids count up from here in order of departure.
   std::uint32_t first_station_id = 1;
@@ -103,7 +119,7 @@ struct BridgeConfig {
 
 struct BridgeCounters {
   std::uint64_t steps = 0, appeared = 0, disappeared = 0, teleports = 0;
-  std::uint64_t beacons = 0, samples = 0, truths = 0;
+  std::uint64_t beacons = 0, gnss_fixes = 0, samples = 0, truths = 0;
   OpticsCounters optics;
 };
 

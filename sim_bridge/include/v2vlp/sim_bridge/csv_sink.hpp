@@ -3,6 +3,7 @@
 //   DIR/beacons.csv     time_s,station_id,heading_deg,disp_forward_m,disp_left_m
 //   DIR/photodiode.csv  time_s,rx_station_id,detector_id,tx_station_id,led_id,rss_w
 //   DIR/truth.csv       time_s,station_id,east_m,north_m,heading_deg
+//   DIR/gnss.csv        time_s,station_id,east_m,north_m   (simulated GNSS fixes, gnss_diff baseline)
 //   DIR/stations.csv    station_id,sumo_id,vehicle_type,vehicle_class,appeared_s,disappeared_s
 //   DIR/fleet.json      every station's LEDs and photodiodes (FLEET.json format)
 // A beacon whose displacement is unavailable is written with zero displacement.
@@ -39,6 +40,7 @@ class CsvSink final : public BridgeSink {
   void on_beacon(const Beacon& b) override;
   void on_photodiode_sample(const PhotodiodeSample& s) override;
   void on_ground_truth(const GroundTruth& g) override;
+  void on_gnss_fix(const GnssFix& f) override;
 
   // Flushes and closes the CSV files and writes stations.csv and fleet.json. Throws
   // std::runtime_error naming the file on a write error.
@@ -53,7 +55,7 @@ class CsvSink final : public BridgeSink {
   void open(File& file, const char* name, const char* header);
   void close(File& file);
   std::string dir_;
-  File beacons_, photodiode_, truth_;
+  File beacons_, photodiode_, truth_, gnss_;
   struct Station {
     VehicleAppeared appeared;
     double disappeared_s = -1.0;
