@@ -235,7 +235,8 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
     beacons_from(first, &ego_beacons, &nb_beacons);
     ego_opt.emplace(ego_beacons, t_ref, topt);
     nb_opt.emplace(nb_beacons, t_ref, topt);
-    const double limit = options_.max_heading_residual_factor * white_per_instant(first);
+    // The residuals of interpolated readings scatter by at most one reading's sigma.
+    const double limit = options_.max_heading_residual_factor * options_.compass_white_sigma_rad;
     if (std::max(ego_opt->heading_residual_rms(), nb_opt->heading_residual_rms()) <= limit) break;
     if (topt.heading_polynomial_degree < 3) {
       ++topt.heading_polynomial_degree;
@@ -282,7 +283,9 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   }
   if (!result) result = solver_.estimate(problem);
   const WindowEstimator::Result& r = *result;
-  if (accept(r, "window", t_ref, n.ego_station_id, id, out)) {
+  const bool published = accept(r, "window", t_ref, n.ego_station_id, id, out);
+  if (options_.on_fit) options_.on_fit({"window", t_ref, n.ego_station_id, id, solver_, problem, r, published});
+  if (published) {
     n.previous = Previous{t_ref, r.state, r.alternatives};
     if (r.status == WindowEstimator::Status::ok)
       n.bias.update(t_ref, compass, r.heading_prior_sigma, r.state.heading, r.heading_information_from_light,
@@ -312,7 +315,9 @@ void WindowPoseEstimator::estimate_snapshot(std::uint32_t id, Neighbour& n, std:
   problem.heading_prior_sigma = n.bias.sigma_rad();
   problem.compass_white_sigma = options_.compass_white_sigma_rad;  // one reading each: sqrt(2) x white
   ++stats_.fits;
-  accept(solver_.estimate(problem), "snapshot", ref.time_s, n.ego_station_id, id, out);
+  const auto r = solver_.estimate(problem);
+  const bool published = accept(r, "snapshot", ref.time_s, n.ego_station_id, id, out);
+  if (options_.on_fit) options_.on_fit({"snapshot", ref.time_s, n.ego_station_id, id, solver_, problem, r, published});
 }
 
 CompositeEstimator::CompositeEstimator(std::vector<std::unique_ptr<PoseEstimator>> estimators)

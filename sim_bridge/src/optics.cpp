@@ -32,6 +32,8 @@ void OpticsConfig::validate() const {
                                 std::to_string(attenuation_db_per_m));
   if (averaged_symbols < 1)
     throw std::invalid_argument("optics.averaged_symbols must be >= 1, got " + std::to_string(averaged_symbols));
+  if (!(min_reading_snr >= 0.0) || !std::isfinite(min_reading_snr))
+    throw std::invalid_argument("optics.min_reading_snr must be finite and >= 0, got " + std::to_string(min_reading_snr));
 }
 
 Optics::Optics(const OpticsConfig& config) : config_(config) {
@@ -113,10 +115,15 @@ std::vector<VisibleLink> Optics::visible_links(const std::vector<PlacedVehicle>&
           const std::optional<double> p = channel.received_power(led, t.pose.yaw + em.boresight_rad, pd, pd_yaw);
           if (!p) { ++counters_.outside_angles; continue; }
           if (blocked(led, pd, tx, rx)) { ++counters_.occluded; continue; }
-          ++counters_.visible;
           // Extinction (rain, fog) scales the light, not the detector's residual offset N.
           const double n = channel.noise_w();
           const double power = n + (*p - n) * std::pow(10.0, -0.1 * loss_db_per_m * d);
+          if (config_.noise && config_.min_reading_snr > 0.0 &&
+              power - n < config_.min_reading_snr * noise_for(det.detector.area_m2).sigma_w(power - n)) {
+            ++counters_.below_decode_snr;
+            continue;
+          }
+          ++counters_.visible;
           links.push_back({r.config->station_id, det.detector_id, t.config->station_id, em.led_id, d, power});
         }
       }

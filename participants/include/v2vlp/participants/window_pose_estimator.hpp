@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -41,6 +42,17 @@
 #include "v2vlp/participants/estimator.hpp"
 
 namespace v2vlp::participants {
+
+// One fit as it happened: what the estimator solved and what came out.
+struct WindowFitReport {
+  const char* method;  // "window" or "snapshot"
+  double time_s;       // the reference time
+  std::uint32_t ego_station_id, neighbour_station_id;
+  const WindowEstimator& solver;
+  const WindowProblem& problem;
+  const WindowEstimator::Result& result;
+  bool published;
+};
 
 struct WindowPoseEstimatorOptions {
   // Readings of the last window_s seconds (by sample time) are fitted together. 1 s at 100 Hz:
@@ -89,6 +101,10 @@ struct WindowPoseEstimatorOptions {
   // Polynomial that smooths each vehicle's compass headings over the window.
   LocalTrajectory::Options trajectory;
   WindowEstimator::Options solver;
+  // Called after every fit, published or not, inside add() on the caller's thread; it must not
+  // call back into the estimator. For simulations that know the truth: the demo evaluates the
+  // Cramer-Rao bound at the true pose and whether the chosen candidate is the true one.
+  std::function<void(const WindowFitReport&)> on_fit;
 
   static ShotThermalParams default_receiver_noise() {
     ShotThermalParams p = ShotThermalParams::night();

@@ -25,6 +25,12 @@ struct OpticsConfig {
   double responsivity_a_per_w = 0.5;   // of every photodiode (issue 6 defaults)
   double bandwidth_hz = 10e6;
   int averaged_symbols = 12;           // preamble HIGH symbols averaged per RSS value
+  // A receiver reports a link only when it decodes the LED's identity: 10 dB of electrical SNR
+  // per symbol for on-off keying (bit error rate ~1e-3), i.e. a noiseless light power of
+  // sqrt(10) x sqrt(averaged_symbols) ~ 11 reading sigmas. Weaker links make no sample: their
+  // readings would be mostly noise, and a receiver that kept only the positive ones (as any
+  // RSS > 0 check does) would bias every fit. 0: every geometric link (noiseless studies).
+  double min_reading_snr = 10.95;
   void validate() const;               // throws std::invalid_argument naming the field
 };
 
@@ -45,6 +51,7 @@ struct OpticsCounters {
   std::uint64_t out_of_range = 0;
   std::uint64_t outside_angles = 0;   // irradiance >= 90 deg or incidence >= FoV
   std::uint64_t occluded = 0;         // line of sight crosses another vehicle's footprint
+  std::uint64_t below_decode_snr = 0;  // too little light to decode the LED's identity
   std::uint64_t visible = 0;
 };
 
