@@ -199,6 +199,31 @@ TEST(Optics, AddsShotAndThermalNoiseWhoseSpreadMatchesTheModel) {
   EXPECT_GT(bright.reading_sigma_w(p, area), sigma);  // daylight shot noise dominates
 }
 
+// A receiver reports only the links whose LED identity it can decode: noiseless light of at
+// least min_reading_snr reading sigmas. Sliding a leader away from its follower, the tail-light
+// links stop exactly where the noiseless power crosses that line; noiseless optics keep them.
+TEST(Optics, DeliversOnlyLinksAboveTheDecodingSnr) {
+  const VehicleConfig leader = car(1), follower = car(2);
+  OpticsConfig cfg;
+  Optics noisy(cfg), clean(noiseless());
+  const double area = follower.find_detector(0)->detector.area_m2;
+  int crossings = 0;
+  bool was_visible = true;
+  for (double gap = 5.0; gap <= 45.0; gap += 0.25) {
+    const std::vector<PlacedVehicle> scene{place(leader, 4.5 + gap, 3.0, 0.0), place(follower, 0.0, 0.0, 0.0)};
+    const VisibleLink* geometric = find(clean.visible_links(scene), 2, 0, 1, 0);
+    if (!geometric) continue;
+    const double snr = geometric->power_w / noisy.reading_sigma_w(geometric->power_w, area);
+    const bool visible = find(noisy.visible_links(scene), 2, 0, 1, 0) != nullptr;
+    EXPECT_EQ(visible, snr >= cfg.min_reading_snr) << "gap " << gap << " m, snr " << snr;
+    if (visible != was_visible) ++crossings;
+    was_visible = visible;
+  }
+  EXPECT_EQ(crossings, 1) << "the scan should cross the decoding threshold once";
+  EXPECT_GT(noisy.counters().below_decode_snr, 0u);
+  EXPECT_EQ(clean.counters().below_decode_snr, 0u);
+}
+
 TEST(OpticsConfig, RejectsInvalidValuesNamingTheField) {
   OpticsConfig c;
   c.attenuation_db_per_m = -1.0;
@@ -213,6 +238,9 @@ TEST(OpticsConfig, RejectsInvalidValuesNamingTheField) {
   EXPECT_THROW(Optics{c}, std::invalid_argument);
   c = OpticsConfig{};
   c.averaged_symbols = 0;
+  EXPECT_THROW(Optics{c}, std::invalid_argument);
+  c = OpticsConfig{};
+  c.min_reading_snr = -1.0;
   EXPECT_THROW(Optics{c}, std::invalid_argument);
 }
 
