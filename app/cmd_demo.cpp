@@ -105,7 +105,8 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
 
   // Sinks before the bridge, so that the bridge goes first; the participant outlives them all.
   v2vlp::app::CountingSink counts;
-  v2vlp::app::PoseCsvRecorder recorder(participant.get(), staged.staged("poses.csv"));
+  v2vlp::app::FitDiagnostics diagnostics;  // outlives the services (they report to it) and the recorder
+  v2vlp::app::PoseCsvRecorder recorder(participant.get(), staged.staged("poses.csv"), &diagnostics);
   // The localizers' messages (rejected inputs: expected when noise drives a reading below zero)
   // go to a file beside the poses rather than through the progress lines.
   std::ofstream log_file(staged.staged("localizer.log"));
@@ -117,12 +118,14 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
     log_file << line << '\n';
     ++log_lines;
   };
+  service_options.window.on_fit = [&diagnostics](const vp::WindowFitReport& r) { diagnostics.on_fit(r); };
   v2vlp::app::LocalizerPerVehicle localizers(participant.get(), service_options);
   sb::CsvSink csv(staged.staging());
   v2vlp::app::LinksCsvSink links(staged.staged("links.csv"));
   sb::DdsSink dds(participant.get());
   sb::Bridge bridge(*traffic, config);
   bridge.add_sink(counts);
+  bridge.add_sink(diagnostics);  // the truth before the services can ask for it
   bridge.add_sink(localizers);  // a new vehicle's readers exist before the DDS sink publishes for it
   bridge.add_sink(csv);
   bridge.add_sink(links);

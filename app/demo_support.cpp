@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "v2vlp/io/csv.hpp"
+#include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/participant.hpp"
 
 namespace v2vlp::app {
@@ -80,10 +82,86 @@ void LinksCsvSink::finish() {
 
 const char* const kPosesCsvHeader =
     "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status,"
-    "cov_xx,cov_xy,cov_yy";
+    "cov_xx,cov_xy,cov_yy,crlb_m,candidate_correct";
 
-PoseCsvRecorder::PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path)
-    : path_(path), out_(path), last_(std::chrono::steady_clock::now()) {
+// --- FitDiagnostics ---
+
+namespace {
+// Truth kept per vehicle: the services run behind the bridge by at most a few seconds of
+// simulated time (their DDS queues); 30 s is far beyond that and a few kB per vehicle.
+constexpr double kTruthHistoryS = 30.0;
+}  // namespace
+
+FitDiagnostics::Key FitDiagnostics::key(double t, std::uint32_t ego, std::uint32_t nb, const std::string& method) {
+  return {ego, nb, method, std::llround(t * 1e6)};  // microseconds: sample times are multiples of ms
+}
+
+void FitDiagnostics::on_ground_truth(const sb::GroundTruth& g) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto& h = truth_[g.station_id];
+  h.emplace_back(g.time_s, g.pose);
+  while (!h.empty() && h.front().first < g.time_s - kTruthHistoryS) h.pop_front();
+}
+
+std::optional<Pose2> FitDiagnostics::truth_at(std::uint32_t station, double t) const {
+  const auto it = truth_.find(station);
+  if (it == truth_.end() || it->second.empty()) return std::nullopt;
+  const auto& h = it->second;
+  // Between two steps the bridge moves every vehicle linearly (position and yaw): the same here.
+  const auto after = std::lower_bound(h.begin(), h.end(), t - 1e-9, [](const auto& e, double v) { return e.first < v; });
+  if (after == h.end()) return std::nullopt;
+  if (std::abs(after->first - t) < 1e-9) return after->second;
+  if (after == h.begin()) return std::nullopt;
+  const auto& a = *(after - 1);
+  const auto& b = *after;
+  const double f = (t - a.first) / (b.first - a.first);
+  Pose2 p;
+  p.position = (1.0 - f) * a.second.position + f * b.second.position;
+  p.yaw = wrap_pi(a.second.yaw + f * angle_diff(a.second.yaw, b.second.yaw));
+  return p;
+}
+
+void FitDiagnostics::on_fit(const vp::WindowFitReport& r) {
+  if (!r.published) return;
+  std::optional<Pose2> ego, nb;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ego = truth_at(r.ego_station_id, r.time_s);
+    nb = truth_at(r.neighbour_station_id, r.time_s);
+    if (!ego || !nb) {
+      ++without_truth_;
+      return;
+    }
+  }
+  const RelativeState truth{ego->to_body(nb->position), wrap_pi(nb->yaw - ego->yaw)};
+  const Eigen::Matrix3d bound = r.solver.crlb(r.problem, truth);
+  Entry e;
+  e.crlb_m = std::sqrt(bound(0, 0) + bound(1, 1));
+  const auto from_truth = r.solver.estimate(r.problem, {truth});
+  e.candidate_correct = (from_truth.status == WindowEstimator::Status::ok ||
+                         from_truth.status == WindowEstimator::Status::ambiguous) &&
+                        (from_truth.state.position - r.result.state.position).norm() < 1e-3;
+  std::lock_guard<std::mutex> lock(mutex_);
+  entries_[key(r.time_s, r.ego_station_id, r.neighbour_station_id, r.method)] = e;
+}
+
+const FitDiagnostics::Entry* FitDiagnostics::find(double t, std::uint32_t ego, std::uint32_t nb,
+                                                  const std::string& method) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = entries_.find(key(t, ego, nb, method));
+  return it == entries_.end() ? nullptr : &it->second;
+}
+
+std::uint64_t FitDiagnostics::without_truth() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return without_truth_;
+}
+
+// --- PoseCsvRecorder ---
+
+PoseCsvRecorder::PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path,
+                                 const FitDiagnostics* diagnostics)
+    : path_(path), diagnostics_(diagnostics), out_(path), last_(std::chrono::steady_clock::now()) {
   if (!out_) throw std::runtime_error("cannot write " + path_);
   out_ << kPosesCsvHeader << '\n';
   subscription_ = std::make_unique<vp::RelativePoseSubscription>(participant, [this](const msg::RelativePose& p) {
@@ -98,7 +176,7 @@ PoseCsvRecorder::PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& part
     else
       row << ",,";
     std::lock_guard<std::mutex> lock(mutex_);
-    out_ << row.str() << '\n';
+    pending_.push_back(Row{p.time_s(), p.ego_station_id(), p.neighbour_station_id(), std::string(p.method()), row.str()});
     ++rows_;
     last_ = std::chrono::steady_clock::now();
   });
@@ -120,6 +198,14 @@ void PoseCsvRecorder::drain(std::chrono::milliseconds idle, std::chrono::millise
 void PoseCsvRecorder::finish() {
   subscription_.reset();  // no callback runs after this
   std::lock_guard<std::mutex> lock(mutex_);
+  for (const Row& r : pending_) {
+    out_ << r.text << ',';
+    const FitDiagnostics::Entry* d = diagnostics_ ? diagnostics_->find(r.time_s, r.ego, r.neighbour, r.method) : nullptr;
+    if (d) out_ << format_double(d->crlb_m) << ',' << (d->candidate_correct ? 1 : 0);
+    else out_ << ',';
+    out_ << '\n';
+  }
+  pending_.clear();
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();

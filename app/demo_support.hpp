@@ -6,6 +6,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
+#include <optional>
+#include <tuple>
+#include <vector>
 #include <cstdint>
 #include <fstream>
 #include <map>
@@ -46,8 +50,8 @@ class StagedDirectory {
 
 // links.csv: time_s,ego_station_id,neighbour_station_id, one row per photodiode sample time and
 // (receiver, transmitter) pair with at least one visible LED -> photodiode link. The bridge
-// makes a sample for every visible link (even when noise drives the reading below zero), so
-// the samples are the visible links.
+// makes a sample for every link whose LED a receiver can decode, so the samples are the
+// visible links.
 class LinksCsvSink final : public sim_bridge::BridgeSink {
  public:
   explicit LinksCsvSink(const std::string& path);  // throws std::runtime_error naming the file
@@ -63,14 +67,44 @@ class LinksCsvSink final : public sim_bridge::BridgeSink {
   std::uint64_t rows_ = 0;
 };
 
-// The columns of `v2vlp record`, plus the covariance when the method gives one (optional
+// The columns of `v2vlp record`, plus the covariance when the method gives one, the Cramer-Rao
+// bound and whether the chosen candidate is the true one when the demo knows them (optional
 // columns of the evaluation's poses.csv; empty fields otherwise).
 extern const char* const kPosesCsvHeader;
+
+// What only a simulation knows, for the windowed estimator's fits: the Cramer-Rao bound of the
+// fit's own window at the true pose (crlb_m: the position standard deviation it allows) and
+// whether the chosen candidate is the true one (the minimum whose basin holds the truth: a fit
+// started at the truth ends there). Truth from the bridge, fits from the services' threads.
+class FitDiagnostics final : public sim_bridge::BridgeSink {
+ public:
+  struct Entry {
+    double crlb_m = 0.0;
+    bool candidate_correct = false;
+  };
+  void on_ground_truth(const sim_bridge::GroundTruth& g) override;
+  // For LocalizationServiceOptions::window.on_fit; thread-safe. Published fits only.
+  void on_fit(const participants::WindowFitReport& r);
+  const Entry* find(double time_s, std::uint32_t ego, std::uint32_t neighbour, const std::string& method) const;
+  std::uint64_t without_truth() const;  // published fits whose time the truth did not cover
+
+ private:
+  std::optional<Pose2> truth_at(std::uint32_t station, double t) const;  // mutex held
+  using Key = std::tuple<std::uint32_t, std::uint32_t, std::string, long long>;
+  static Key key(double time_s, std::uint32_t ego, std::uint32_t neighbour, const std::string& method);
+  mutable std::mutex mutex_;
+  std::map<std::uint32_t, std::deque<std::pair<double, Pose2>>> truth_;
+  std::map<Key, Entry> entries_;
+  std::uint64_t without_truth_ = 0;
+};
 
 // Writes every v2vlp/relative_pose sample the participant receives to a CSV file.
 class PoseCsvRecorder {
  public:
-  PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path);
+  // diagnostics (optional, must outlive finish()): their columns are filled in at finish(), once
+  // every fit has been diagnosed.
+  PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path,
+                  const FitDiagnostics* diagnostics = nullptr);
   ~PoseCsvRecorder();
   // Returns once no pose arrived for `idle` (wall clock), or after `limit`. DDS delivers on its
   // own threads: the last poses may arrive after the bridge's last step.
@@ -79,9 +113,16 @@ class PoseCsvRecorder {
   std::uint64_t rows() const;
 
  private:
+  struct Row {
+    double time_s;
+    std::uint32_t ego, neighbour;
+    std::string method, text;
+  };
   std::string path_;
+  const FitDiagnostics* diagnostics_;
   mutable std::mutex mutex_;
   std::ofstream out_;
+  std::vector<Row> pending_;  // written at finish(), with the diagnostics
   std::uint64_t rows_ = 0;
   std::chrono::steady_clock::time_point last_;
   std::unique_ptr<participants::RelativePoseSubscription> subscription_;
