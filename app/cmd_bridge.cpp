@@ -10,9 +10,10 @@
 #include <optional>
 
 #include "command.hpp"
+#include "dds_options.hpp"
 #include "demo_support.hpp"
+#include "options.hpp"
 #include "v2vlp/participants/participant.hpp"
-#include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp/sim_bridge/csv_sink.hpp"
 #include "v2vlp/sim_bridge/dds_sink.hpp"
@@ -31,8 +32,9 @@ double positive(const po::variables_map& vm, const char* name) {
 }
 
 int run_bridge(int argc, char** argv) {
-  std::string scenario, traci, fleet, csv_out, participant_profile;
-  int traci_order = 1, domain = 0, connect_retries = 10;
+  std::string scenario, traci, fleet, csv_out;
+  int traci_order = 1, connect_retries = 10;
+  v2vlp::app::DdsOptions dds_options;
   long seed = 1;
   double attenuation = 0.0;
   po::options_description opts(
@@ -59,18 +61,10 @@ int run_bridge(int argc, char** argv) {
       ("realtime", po::value<double>()->default_value(0.0), "simulated seconds per wall second (0: as fast as possible)")
       ("duration", po::value<double>(), "simulated seconds to run (default: the scenario's end)")
       ("csv-out", po::value(&csv_out), "write the replay CSVs into this directory")
-      ("no-dds", "do not publish over DDS (with --csv-out)")
-      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
-      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
-      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
-       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)");
+      ("no-dds", "do not publish over DDS (with --csv-out)");
+  v2vlp::app::add_dds_options(opts, dds_options);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, opts), vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   if (vm.count("scenario") == vm.count("traci"))
     throw std::invalid_argument("give exactly one of --scenario FILE.sumocfg and --traci HOST:PORT");
   if (vm.count("day") && vm.count("night")) throw std::invalid_argument("--day and --night exclude each other");
@@ -130,11 +124,9 @@ int run_bridge(int argc, char** argv) {
   std::unique_ptr<vp::OwnedParticipant> participant;
   std::unique_ptr<sb::DdsSink> dds_sink;
   if (dds) {
-    std::optional<std::string> profiles;
-    if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
-    vp::load_profiles(profiles);
+    dds_options.load_profiles();
     vp::register_types();
-    participant = std::make_unique<vp::OwnedParticipant>(domain, participant_profile);
+    participant = std::make_unique<vp::OwnedParticipant>(dds_options.domain, dds_options.participant_profile);
     dds_sink = std::make_unique<sb::DdsSink>(participant->get());
     bridge.add_sink(*dds_sink);
   }

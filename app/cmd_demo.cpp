@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "command.hpp"
+#include "dds_options.hpp"
 #include "demo_support.hpp"
+#include "options.hpp"
 #include "v2vlp/evaluation/evaluate.hpp"
 #include "v2vlp/evaluation/report.hpp"
 #include "v2vlp/participants/participant.hpp"
@@ -236,6 +238,7 @@ std::vector<RunSpec> run_children(const std::vector<RunSpec>& specs, const std::
 
 int run_demo(int argc, char** argv) {
   std::string scenario = "all", fleet = "both", out = "out/demo", scenarios_dir;
+  std::optional<std::string> profiles;
   Settings settings;
   int jobs = 2;
   po::options_description opts(
@@ -261,20 +264,15 @@ int run_demo(int argc, char** argv) {
       ("day", "daylight background noise (default: night)")
       ("seed", po::value(&settings.seed)->default_value(settings.seed), "seed of every random draw")
       ("scenarios-dir", po::value(&scenarios_dir), "where <name>/<name>.sumocfg are (default: found next to the executable)")
-      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
       ("jobs,j", po::value(&jobs)->default_value(jobs), "runs at the same time (child processes)")
       ("no-plots", "write report.json and report.md only");
+  v2vlp::app::add_profiles_option(opts, profiles);
   po::options_description hidden;
   hidden.add_options()("run-only", "the runs without the evaluation (the child processes of --jobs)");
   po::options_description all;
   all.add(opts).add(hidden);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, all), vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  po::notify(vm);
+  if (const auto done = v2vlp::app::parse_options(argc, argv, all, vm, nullptr, nullptr, &opts)) return *done;
   const bool run_only = vm.count("run-only") > 0;
   if (run_only) jobs = 1;
   if (jobs < 1) throw std::invalid_argument("--jobs must be >= 1");
@@ -298,8 +296,6 @@ int run_demo(int argc, char** argv) {
   }
   const std::string dir = fs::absolute(find_scenarios_dir(scenarios_dir)).string();
 
-  std::optional<std::string> profiles;
-  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
   vp::load_profiles(profiles);
   vp::register_types();
   v2vlp::app::install_stop_signals();

@@ -8,11 +8,12 @@
 #include <thread>
 
 #include "command.hpp"
+#include "dds_options.hpp"
+#include "options.hpp"
 #include "v2vlp/io/fleet.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/localization_service.hpp"
 #include "v2vlp/participants/participant.hpp"
-#include "v2vlp/participants/profiles.hpp"
 
 namespace {
 
@@ -35,9 +36,9 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
 }
 
 int run_localizer(int argc, char** argv) {
-  std::string fleet_file, participant_profile;
+  std::string fleet_file;
   std::uint32_t station_id = 0;
-  int domain = 0;
+  v2vlp::app::DdsOptions dds;
   double stats_interval = 0.0, min_rotation_deg = 0.0, max_gap = 0.0;
   std::string estimators;
   vp::LocalizationServiceOptions options;
@@ -49,10 +50,6 @@ int run_localizer(int argc, char** argv) {
       ("help,h", "show this help")
       ("fleet", po::value(&fleet_file)->required(), "FLEET.json: this vehicle's photodiodes")
       ("station-id", po::value(&station_id)->required(), "this vehicle's station id (in the fleet file)")
-      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
-      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
-      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
-       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)")
       ("min-rotation-deg", po::value(&min_rotation_deg)->default_value(v2vlp::rad_to_deg(options.two_sample.min_rotation_rad)),
        "smallest boresight rotation that makes a pair informative [deg]")
       ("estimators", po::value(&estimators)->default_value("two_sample,window"),
@@ -61,15 +58,9 @@ int run_localizer(int argc, char** argv) {
       ("max-beacon-gap", po::value(&max_gap)->default_value(options.matcher.max_beacon_gap_s),
        "widest beacon bracket interpolated across [s]")
       ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)");
+  v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, opts), vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  po::notify(vm);
-  std::optional<std::string> profiles;
-  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
   options.matcher.max_beacon_gap_s = max_gap;
   options.estimators.clear();
@@ -89,10 +80,10 @@ int run_localizer(int argc, char** argv) {
   std::signal(SIGINT, on_localizer_signal);
   std::signal(SIGTERM, on_localizer_signal);
   std::cerr << "v2vlp localizer " << station_id << ": starting" << std::endl;
-  const std::string profiles_file = vp::load_profiles(profiles);
-  vp::OwnedParticipant participant(domain, participant_profile);
+  const std::string profiles_file = dds.load_profiles();
+  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
   vp::LocalizationService service(participant.get(), *ego, options);
-  std::cerr << "v2vlp localizer " << station_id << ": running on domain " << domain << " (QoS " << profiles_file
+  std::cerr << "v2vlp localizer " << station_id << ": running on domain " << dds.domain << " (QoS " << profiles_file
             << ")\n";
   using clock = std::chrono::steady_clock;
   auto next_stats = clock::now() + std::chrono::duration<double>(stats_interval);

@@ -10,9 +10,10 @@
 #include <thread>
 
 #include "command.hpp"
+#include "dds_options.hpp"
+#include "options.hpp"
 #include "v2vlp/io/csv.hpp"
 #include "v2vlp/participants/participant.hpp"
-#include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/subscribers.hpp"
 
 namespace {
@@ -27,8 +28,8 @@ constexpr const char* kHeader =
     "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status";
 
 int run_record(int argc, char** argv) {
-  std::string out_file, participant_profile;
-  int domain = 0;
+  std::string out_file;
+  v2vlp::app::DdsOptions dds;
   po::options_description opts(
       "v2vlp record --out FILE.csv [options]\n"
       "Writes every v2vlp/relative_pose sample received as one CSV row:\n"
@@ -37,20 +38,10 @@ int run_record(int argc, char** argv) {
   opts.add_options()
       ("help,h", "show this help")
       ("out", po::value(&out_file)->required(), "the CSV file to write")
-      ("until-idle", po::value<double>(), "exit after this many seconds without a sample (counted from the start) [s]")
-      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
-      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
-      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
-       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)");
+      ("until-idle", po::value<double>(), "exit after this many seconds without a sample (counted from the start) [s]");
+  v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, opts), vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  po::notify(vm);
-  std::optional<std::string> profiles;
-  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   std::optional<double> until_idle;
   if (vm.count("until-idle")) {
     until_idle = vm["until-idle"].as<double>();
@@ -63,12 +54,12 @@ int run_record(int argc, char** argv) {
 
   std::signal(SIGINT, on_record_signal);
   std::signal(SIGTERM, on_record_signal);
-  vp::load_profiles(profiles);
+  dds.load_profiles();
   using clock = std::chrono::steady_clock;
   std::mutex mutex;  // the callback runs on a DDS thread
   auto last_sample = clock::now();
   std::uint64_t rows = 0;
-  vp::OwnedParticipant participant(domain, participant_profile);
+  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
   {
     using v2vlp::io::format_double;
     vp::RelativePoseSubscription subscription(participant.get(), [&](const v2vlp::msg::RelativePose& p) {

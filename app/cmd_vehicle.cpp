@@ -9,9 +9,10 @@
 #include <thread>
 
 #include "command.hpp"
+#include "dds_options.hpp"
+#include "options.hpp"
 #include "v2vlp/io/fleet.hpp"
 #include "v2vlp/participants/participant.hpp"
-#include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/publishers.hpp"
 #include "v2vlp/participants/replay_log.hpp"
 
@@ -24,10 +25,10 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_vehicle_signal(int) { g_stop = true; }
 
 int run_vehicle(int argc, char** argv) {
-  std::string fleet_file, replay_dir, participant_profile;
-  std::optional<std::string> profiles;
+  std::string fleet_file, replay_dir;
+  v2vlp::app::DdsOptions dds;
   double rate = 1.0, wait_timeout = 10.0;
-  int domain = 0, wait_readers = 0;
+  int wait_readers = 0;
   po::options_description opts(
       "v2vlp vehicle --fleet FLEET.json --replay DIR [options]\n"
       "Publishes the beacons (DIR/beacons.csv) and photodiode samples (DIR/photodiode.csv) of a recorded\n"
@@ -38,21 +39,12 @@ int run_vehicle(int argc, char** argv) {
       ("fleet", po::value(&fleet_file)->required(), "FLEET.json: the vehicles' sizes and LEDs (for the beacons)")
       ("replay", po::value(&replay_dir)->required(), "directory with beacons.csv and photodiode.csv")
       ("rate", po::value(&rate)->default_value(1.0), "replay speed: 1 = real time, 2 = twice as fast")
-      ("domain", po::value(&domain)->default_value(0), "DDS domain id, 0..232")
-      ("profiles", po::value<std::string>(), "QoS profiles XML (default: FASTRTPS_DEFAULT_PROFILES_FILE, else the installed one)")
-      ("participant-profile", po::value(&participant_profile)->default_value(vp::profile::participant),
-       "participant profile name (v2vlp_participant_discovery_client: through a Discovery Server)")
       ("wait-readers", po::value(&wait_readers)->default_value(0),
        "before replaying, wait until this many readers matched both topics")
       ("wait-timeout", po::value(&wait_timeout)->default_value(10.0), "at most this long for --wait-readers [s]");
+  v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
-  po::store(po::parse_command_line(argc, argv, opts), vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
-  po::notify(vm);
-  if (vm.count("profiles")) profiles = vm["profiles"].as<std::string>();
+  if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   if (!(std::isfinite(rate) && rate > 0.0)) throw std::invalid_argument("--rate must be finite and > 0");
   if (!(std::isfinite(wait_timeout) && wait_timeout >= 0.0)) throw std::invalid_argument("--wait-timeout must be >= 0");
 
@@ -62,9 +54,9 @@ int run_vehicle(int argc, char** argv) {
   std::cerr << "v2vlp vehicle: " << log.beacons << " beacons, " << log.samples << " photodiode samples, "
             << log.errors.size() << " rows skipped\n";
 
-  const std::string profiles_file = vp::load_profiles(profiles);
+  const std::string profiles_file = dds.load_profiles();
   std::cerr << "v2vlp vehicle: QoS profiles " << profiles_file << "\n";
-  vp::OwnedParticipant participant(domain, participant_profile);
+  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
   {
     vp::BeaconPublisher beacons(participant.get());
     vp::PhotodiodePublisher samples(participant.get());

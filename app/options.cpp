@@ -7,7 +7,8 @@ namespace v2vlp::app {
 namespace po = boost::program_options;
 
 std::optional<int> parse_options(int argc, char** argv, const po::options_description& opts, po::variables_map& vm,
-                                 const char* help, const po::positional_options_description* positional) {
+                                 const char* help, const po::positional_options_description* positional,
+                                 const po::options_description* shown) {
   const char* name = argc > 0 ? argv[0] : "?";
   try {
     auto parser = po::command_line_parser(argc, argv).options(opts);
@@ -16,7 +17,7 @@ std::optional<int> parse_options(int argc, char** argv, const po::options_descri
     // --help before notify(), so that it works without the required options.
     if (vm.count("help")) {
       if (help) std::cout << help << "\n";
-      std::cout << opts << "\n";
+      std::cout << (shown ? *shown : opts) << "\n";
       return 0;
     }
     po::notify(vm);

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # The README's test command: installs what is missing, builds, runs every test; then the same
-# under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/.
+# under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ (less the few tests listed
+# below, whose code the sanitizers already see through shorter ones).
 #   scripts/test.sh            both configurations
 #   V2VLP_NO_SANITIZE=1 scripts/test.sh   the plain build only
+#   V2VLP_SANITIZE_ALL=1 scripts/test.sh  the sanitizer pass runs every test too
+# Both passes start the longest tests first (their COST properties in tests/*/CMakeLists.txt),
+# so that one of them does not run alone on one core at the end.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc 2>/dev/null || echo 2)"
@@ -16,6 +20,28 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # RelWithDebInfo: the sanitizers catch the same faults, and the statistical tests stay fast.
   CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
   echo "== tests (ASan + UBSan) =="
+  # Not run under the sanitizers (the plain pass above runs them), because each repeats code
+  # that shorter tests already run under the sanitizers:
+  #  - WindowNoisy.EmpiricalCovariance...: thousands of draws through the window estimator,
+  #    checking statistics; WindowNoiseless, WindowCompassNoise and WindowSnapshot run the same
+  #    code on fewer draws.
+  #  - TwoSampleSolverOptions.DefaultScanFindsTheSameRootsAsAFineScan: compares the default
+  #    root scan with a test-only fine one over many draws; every TwoSampleProperty test runs
+  #    the default scan.
+  #  - PipelineTest.ALateJoining... and .AKilledLocalizer...: the same vehicle, localizer and
+  #    record commands as PipelineTest.ReplayLocalizersAndRecorder..., only started late or
+  #    killed: what they add is DDS discovery timing, not code of ours (a stream that starts
+  #    mid-way is FrameMatcher's and LocalizationService's unit tests). Their fixed 2.5 s / 3 s
+  #    choreography also assumes the replay has started by then, which the sanitizers' slower
+  #    process start-up can break.
+  #  - package.find_package_consumer: installs and compiles a consumer: CMake packaging, which
+  #    does not depend on the sanitizer flags.
+  skip='^(WindowNoisy\.EmpiricalCovarianceMatchesReportedCovarianceAndTheBound'
+  skip+='|TwoSampleSolverOptions\.DefaultScanFindsTheSameRootsAsAFineScan'
+  skip+='|PipelineTest\.ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining'
+  skip+='|PipelineTest\.AKilledLocalizerResumesPublishingAfterARestart'
+  skip+='|package\.find_package_consumer)$'
+  [ -z "${V2VLP_SANITIZE_ALL:-}" ] || skip='^$'
   # new_delete_type_mismatch=0: Debian's Fast DDS 2.9 deletes some of its own objects through a
   # base of another size (RTPSWriter, StatisticsReaderImpl) whenever a DataWriter or DataReader
   # is deleted -- inside libfastrtps, not ours. The variables reach the child processes of the
@@ -23,5 +49,5 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0 \
   LSAN_OPTIONS="suppressions=$here/scripts/sanitizer-suppressions.txt" \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900
+    ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900 -E "$skip"
 fi

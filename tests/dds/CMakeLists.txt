@@ -8,4 +8,4 @@ target_compile_definitions(v2vlp_dds_tests PRIVATE
   V2VLP_TEST_PROFILES="${PROJECT_BINARY_DIR}/qos/v2vlp_profiles.xml"
   V2VLP_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}")
 add_dependencies(v2vlp_dds_tests v2vlp)
-gtest_discover_tests(v2vlp_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds)
+gtest_discover_tests(v2vlp_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS dds COST 15)

@@ -14,4 +14,7 @@ add_dependencies(v2vlp_demo_tests v2vlp)
 # One ctest entry: the suite shares one demo run (SetUpTestSuite), which per-test discovery
 # would repeat for every test.
 add_test(NAME v2vlp_demo_tests COMMAND v2vlp_demo_tests)
-set_tests_properties(v2vlp_demo_tests PROPERTIES TIMEOUT 300)
+# COST (here and in the other tests/*/CMakeLists.txt): about the test's seconds under the
+# sanitizers. `ctest -j` starts the costliest first, so that the longest does not start last and
+# run alone on one core; without COST a fresh build tree would run this one, declared last, last.
+set_tests_properties(v2vlp_demo_tests PROPERTIES TIMEOUT 300 COST 150)

@@ -9,7 +9,7 @@ target_compile_definitions(v2vlp_sumo_tests PRIVATE
   V2VLP_SUMO_BINARY="${V2VLP_SUMO_BINARY}"
   V2VLP_SUMO_HOME="${V2VLP_SUMO_HOME_DEFAULT}")
 # Leak suppressions for SUMO's XML stack: sanitizer_defaults.cpp.
-gtest_discover_tests(v2vlp_sumo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(v2vlp_sumo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 5)
 
 # The same bridge publishing over real Fast DDS, when the DDS layer is built.
 if(V2VLP_WITH_DDS AND TARGET v2vlp::participants)
@@ -21,5 +21,5 @@ if(V2VLP_WITH_DDS AND TARGET v2vlp::participants)
     V2VLP_TEST_PROFILES="${PROJECT_BINARY_DIR}/qos/v2vlp_profiles.xml"
     V2VLP_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}"
     V2VLP_FASTDDS_ASAN_WORKAROUND=1)
-  gtest_discover_tests(v2vlp_sumo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(v2vlp_sumo_dds_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 5)
 endif()
