@@ -28,7 +28,7 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
      << ", samples matched " << s.input.samples_matched << "/" << s.input.samples_received << ", poses published "
      << s.poses_published << " (unpaired " << s.estimator.unpaired << ", moved " << s.estimator.moved
      << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << "; window fits "
-     << s.estimator.fits << ", ambiguous " << s.estimator.ambiguous << ", poor fit " << s.estimator.poor_fit
+     << s.estimator.fits << ", ambiguous " << s.estimator.ambiguous << ", poor fit " << s.estimator.poor_fit << ", uncertain " << s.estimator.uncertain
      << ", not converged " << s.estimator.not_converged << ", too few readings " << s.estimator.too_few_readings << ")";
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r)
     if (s.input.rejected[r]) os << ", " << vp::to_string(static_cast<vp::RejectReason>(r)) << " " << s.input.rejected[r];
