@@ -61,6 +61,12 @@ bool BeaconPublisher::publish(const BeaconData& beacon) {
   return endpoint_.writer().write(&m);
 }
 
+bool BeaconPublisher::dispose(std::uint32_t station_id) {
+  msg::Beacon key;
+  key.station_id(station_id);
+  return endpoint_.writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) == ReturnCode_t::RETCODE_OK;
+}
+
 PhotodiodePublisher::PhotodiodePublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
     : endpoint_(participant, detail::WriterEndpoint::Kind::photodiode, writer_profile) {}
 
@@ -80,6 +86,12 @@ bool GroundTruthPublisher::publish(const GroundTruthData& t) {
   m.y_m(t.y_m);
   m.heading_deg(t.heading_deg);
   return endpoint_.writer().write(&m);
+}
+
+bool GroundTruthPublisher::dispose(std::uint32_t station_id) {
+  msg::GroundTruth key;
+  key.station_id(station_id);
+  return endpoint_.writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) == ReturnCode_t::RETCODE_OK;
 }
 
 }  // namespace v2vlp::participants

@@ -43,7 +43,11 @@ class Subscription<Msg>::Listener : public dds::DataReaderListener {
     Msg sample;
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
+      if (!info.valid_data) {
+        // A writer disposed the instance: a vehicle that left (its key is in `sample`).
+        if (info.instance_state == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE) ++owner_.disposed_;
+        continue;
+      }
       ++owner_.received_;
       if (owner_.callback_) owner_.callback_(sample);
     }

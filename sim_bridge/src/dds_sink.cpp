@@ -10,7 +10,9 @@ DdsSink::DdsSink(eprosima::fastdds::dds::DomainParticipant& participant)
 void DdsSink::on_vehicle_appeared(const VehicleAppeared& e) { emitters_[e.station_id] = e.config.emitters; }
 
 void DdsSink::on_vehicle_disappeared(const VehicleDisappeared& e) {
-  // TODO(dds): dispose the station's Beacon instance once the publishers offer it.
+  // Its readers drop the station at once instead of waiting for their history to expire.
+  if (!beacons_.dispose(e.station_id)) ++rejected_.beacons;
+  if (!truth_.dispose(e.station_id)) ++rejected_.truth;
   emitters_.erase(e.station_id);
 }
 

@@ -48,6 +48,9 @@ class BeaconPublisher {
                            const std::string& writer_profile = profile::beacon_writer);
   // False when DDS refused the sample (logged by Fast DDS); never throws on data.
   bool publish(const BeaconData& beacon);
+  // The station's beacons end (its vehicle left): readers see the instance disposed and drop
+  // it at once instead of waiting for their history to expire. False when DDS refused.
+  bool dispose(std::uint32_t station_id);
   int matched_readers() const { return endpoint_.matched_readers(); }
 
  private:
@@ -78,6 +81,7 @@ class GroundTruthPublisher {
   explicit GroundTruthPublisher(eprosima::fastdds::dds::DomainParticipant& participant,
                                 const std::string& writer_profile = profile::ground_truth_writer);
   bool publish(const GroundTruthData& truth);
+  bool dispose(std::uint32_t station_id);  // the vehicle left the simulation
   int matched_readers() const { return endpoint_.matched_readers(); }
 
  private:

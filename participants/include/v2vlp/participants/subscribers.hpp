@@ -37,6 +37,8 @@ class Subscription {
   // Writers discovered whose QoS does not match this reader's (they deliver nothing).
   int incompatible_qos_events() const { return incompatible_.load(); }
   std::uint64_t received() const { return received_.load(); }
+  // Instances the writers disposed (vehicles that left the road or the simulation).
+  std::uint64_t disposed() const { return disposed_.load(); }
 
  private:
   class Listener;
@@ -47,6 +49,7 @@ class Subscription {
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   std::atomic<int> incompatible_{0};
   std::atomic<std::uint64_t> received_{0};
+  std::atomic<std::uint64_t> disposed_{0};
 };
 
 using RelativePoseSubscription = Subscription<msg::RelativePose>;
