@@ -14,6 +14,7 @@ option(V2VLP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(V2VLP_WITH_DDS "Build the Fast DDS layer (idl/, qos/, participants/)" ON)
 option(V2VLP_WITH_SUMO "Build the SUMO bridge (sim_bridge/)" ON)
 option(V2VLP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(V2VLP_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -54,6 +55,9 @@ if(V2VLP_BUILD_TESTS)
 endif()
 if(V2VLP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(V2VLP_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # Package config so that another project can find_package(v2vlp) and link v2vlp::localization.

@@ -13,6 +13,7 @@
 
 #include "command.hpp"
 #include "v2vlp/io/csv.hpp"
+#include "v2vlp/io/solve_csv.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/localization/channel.hpp"
 #include "v2vlp/localization/two_sample.hpp"
@@ -68,11 +69,6 @@ Exit status: 0 all rows valid, 1 some row rejected, 2 the input cannot be read (
 no header, a required column missing, bad option).
 )";
 
-struct Columns {
-  std::optional<std::size_t> id, noise, fov, range_change;
-  std::size_t power, order, area, gain, tx1, rx1, rss1, tx2, rx2, rss2;
-};
-
 // Quotes a field when CSV needs it.
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos && (s.empty() || (s.front() != ' ' && s.back() != ' ')))
@@ -81,10 +77,6 @@ std::string csv_field(const std::string& s) {
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
 }
-
-struct RowError {
-  std::string field, reason;
-};
 
 }  // namespace
 
@@ -121,33 +113,10 @@ static int run_solve(int argc, char** argv) {
   const std::string& source = opened.source;
 
   std::optional<v2vlp::io::CsvReader> reader;
-  Columns col{};
+  v2vlp::io::SolveColumns col;
   try {
     reader.emplace(*in, source);
-    std::string missing;
-    const auto need = [&](const char* name) -> std::size_t {
-      if (auto c = reader->column(name)) return *c;
-      missing += missing.empty() ? name : std::string(", ") + name;
-      return 0;
-    };
-    col.power = need("tx_power_w");
-    col.order = need("lambertian_order");
-    col.area = need("rx_area_m2");
-    col.gain = need("rx_gain");
-    col.tx1 = need("tx_heading1_deg");
-    col.rx1 = need("rx_heading1_deg");
-    col.rss1 = need("rss1_w");
-    col.tx2 = need("tx_heading2_deg");
-    col.rx2 = need("rx_heading2_deg");
-    col.rss2 = need("rss2_w");
-    if (!missing.empty()) {
-      std::cerr << "v2vlp solve: " << source << ":1: required column(s) missing from the header: " << missing << "\n";
-      return 2;
-    }
-    col.id = reader->column("id");
-    col.noise = reader->column("noise_w");
-    col.fov = reader->column("rx_fov_deg");
-    col.range_change = reader->column("range_change_m");
+    col = v2vlp::io::solve_columns(*reader);
   } catch (const v2vlp::io::CsvError& e) {
     std::cerr << "v2vlp solve: " << e.what() << "\n";
     return 2;
@@ -179,53 +148,15 @@ static int run_solve(int argc, char** argv) {
     const bool has_id = col.id && !reader->empty(row, *col.id);
     const std::string id = has_id ? std::string(reader->text(row, *col.id)) : std::to_string(row.line);
 
-    v2vlp::TwoSampleMeasurement meas;
-    std::optional<v2vlp::Channel> channel;
+    std::optional<v2vlp::io::SolveRow> parsed;
     try {
-      const auto positive = [&](std::size_t c) {
-        const double v = reader->finite(row, c);
-        if (!(v > 0.0)) reader->fail(row, c, "must be > 0 (got " + v2vlp::io::format_double(v) + ")");
-        return v;
-      };
-      v2vlp::Emitter led;
-      led.power_w = positive(col.power);
-      led.lambertian_order = positive(col.order);
-      v2vlp::Detector pd;
-      pd.area_m2 = positive(col.area);
-      pd.gain = positive(col.gain);
-      pd.noise_w = reader->optional_finite(row, col.noise).value_or(0.0);
-      const double fov_deg = reader->optional_finite(row, col.fov).value_or(90.0);
-      if (!(fov_deg > 0.0 && fov_deg <= 90.0))
-        reader->fail(row, *col.fov, "must be in (0, 90] deg (got " + v2vlp::io::format_double(fov_deg) + ")");
-      // 90 deg in radians can round one ulp above pi/2; the admissible range is (0, pi/2].
-      pd.fov_rad = std::min(v2vlp::deg_to_rad(fov_deg), v2vlp::kPi / 2.0);
-      meas.led_yaw1 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.tx1));
-      meas.pd_yaw1 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.rx1));
-      meas.rss1_w = reader->finite(row, col.rss1);
-      meas.led_yaw2 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.tx2));
-      meas.pd_yaw2 = v2vlp::heading_deg_to_yaw(reader->finite(row, col.rx2));
-      meas.rss2_w = reader->finite(row, col.rss2);
-      meas.range_change_m = reader->optional_finite(row, col.range_change);
-      // Each factor passed its own check, so only their product K = P_t A g (m + 1) / (2 pi)
-      // can still be out of range (overflow to inf, underflow to 0).
-      const char* const k_fields = "tx_power_w, rx_area_m2, rx_gain, lambertian_order";
-      try {
-        channel.emplace(led, pd);  // K from the one model
-      } catch (const std::invalid_argument& e) {
-        throw RowError{k_fields, std::string("their channel constant K is out of range: ") + e.what()};
-      }
-      if (!(std::isfinite(channel->k()) && channel->k() > 0.0))
-        throw RowError{k_fields, "their channel constant K = P_t A g (m + 1) / (2 pi) is " +
-                                     v2vlp::io::format_double(channel->k()) + ", not a finite positive number"};
+      parsed = v2vlp::io::parse_solve_row(*reader, col, row);
     } catch (const v2vlp::io::CsvError& e) {
       reject(row.line, id, has_id, e.field(), e.reason());
       continue;
-    } catch (const RowError& e) {
-      reject(row.line, id, has_id, e.field, e.reason);
-      continue;
     }
 
-    const v2vlp::TwoSampleSolution sol = v2vlp::TwoSampleSolver(*channel, options).solve(meas);
+    const v2vlp::TwoSampleSolution sol = v2vlp::TwoSampleSolver(parsed->channel, options).solve(parsed->measurement);
     if (sol.status == v2vlp::SolveStatus::invalid) {
       // Every field passed the checks above, so this is the solver's own verdict.
       reject(row.line, id, has_id, "", "rejected by the solver: " + sol.message);

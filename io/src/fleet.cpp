@@ -85,7 +85,7 @@ Fleet read_fleet(std::istream& in, const std::string& source_name) {
   json doc;
   try {
     doc = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond double (1e400)
     r.fail("", std::string("malformed JSON: ") + e.what());
   }
   if (!doc.is_object()) r.fail("", "the document must be an object with a \"vehicles\" array");

@@ -125,6 +125,15 @@ TEST(Fleet, MalformedJsonIsADocumentLevelErrorNamingTheSource) {
   EXPECT_EQ(error_of(R"({"cars":[]})").path(), "vehicles");
 }
 
+// Found by fuzz/fleet_json_fuzz: nlohmann throws out_of_range, not parse_error, for a number
+// beyond double, and it escaped read_fleet (a crash of the reading process).
+TEST(Fleet, ANumberBeyondTheRangeOfDoubleIsADocumentLevelErrorNotACrash) {
+  const FleetError e = error_of(R"({"vehicles":[{"station_id":1,"length_m":1e3010,"emitters":[],"detectors":[]}]})");
+  EXPECT_EQ(e.source(), "FLEET.json");
+  EXPECT_EQ(e.path(), "");
+  EXPECT_NE(std::string(e.what()).find("1e3010"), std::string::npos) << e.what();
+}
+
 TEST(Fleet, AMissingFileIsAnErrorNamingIt) {
   try {
     v2vlp::io::read_fleet_file("no/such/FLEET.json");

@@ -211,7 +211,7 @@ static TwoSampleSolution finish_closed_form(TwoSampleSolution s, const TwoSample
     s.message = "the only solution lies outside the LED's hemisphere or the photodiode's field of view";
     return s;
   }
-  if (!(c.range_m >= o.min_range_m && c.range_m <= o.max_range_m)) {
+  if (!(std::isfinite(c.range_m) && c.range_m >= o.min_range_m && c.range_m <= o.max_range_m)) {
     s.status = SolveStatus::no_solution;
     s.message = "the only solution's range is outside [min_range_m, max_range_m]";
     return s;
@@ -321,6 +321,7 @@ TwoSampleSolution TwoSampleSolver::solve_both_rotation(const TwoSampleMeasuremen
     // at both samples, the range is 0 and the sign of g1 is rounding. Neither is a position.
     if (!(g1 > (options_.physical_filters ? 0.0 : kMinAngularGain))) continue;
     const double range = std::sqrt(k * g1 / q1);
+    if (!std::isfinite(range)) continue;  // K g1 / q1 overflowed (a subnormal reading): no position
     const auto c = make_candidate(b, range, m);
     if (options_.physical_filters) {
       if (!channel_.admissible(c.angles1.irradiance, c.angles1.incidence) ||
@@ -404,7 +405,7 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
   for (double b : roots) {
     const auto c = make_candidate(b, d2, m);
     if (!channel_.admissible(c.angles2.irradiance, c.angles2.incidence)) continue;
-    if (!(d2 >= options_.min_range_m && d2 <= options_.max_range_m)) continue;
+    if (!(std::isfinite(d2) && d2 >= options_.min_range_m && d2 <= options_.max_range_m)) continue;
     s.candidates.push_back(c);
   }
   std::stable_sort(s.candidates.begin(), s.candidates.end(), [](const auto& a, const auto& b) {

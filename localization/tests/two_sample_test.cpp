@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "v2vlp/localization/angles.hpp"
@@ -408,5 +409,30 @@ TEST(TwoSampleSolverOptions, DefaultScanFindsTheSameRootsAsAFineScan) {
   }
   EXPECT_EQ(differ, 0);
 }
+// Found by fuzz/two_sample_fuzz: with max_range_m = infinity ("no limit") or without the physical
+// filters, a subnormal reading made K g / (P - N) overflow and an infinite range came out as an ok
+// candidate. A reading that weak carries no position: no candidate, never an infinite one.
+TEST(TwoSampleSolver, AReadingSoWeakThatTheRangeOverflowsGivesNoCandidateEvenWithoutARangeLimit) {
+  const Channel channel = Channel::from_constants(1e300, 1.0, 0.0, kPi / 2.0);
+  TwoSampleSolver::Options unlimited;
+  unlimited.max_range_m = std::numeric_limits<double>::infinity();
+  TwoSampleSolver::Options unfiltered;
+  unfiltered.physical_filters = false;
+  constexpr double kSubnormal = 5e-324;
+  // The photodiode turns by 0.2 rad and sees the same (subnormal) reading: the closed form puts the
+  // LED 0.1 rad off its first boresight, facing it; only the range is out of reach.
+  TwoSampleMeasurement rx{0.1 + kPi, 0.0, kSubnormal, 0.1 + kPi, 0.2, kSubnormal, std::nullopt};
+  TwoSampleMeasurement both = rx;
+  both.led_yaw2 += 0.05;
+  for (const auto& options : {unlimited, unfiltered}) {
+    const TwoSampleSolver solver(channel, options);
+    for (const TwoSampleSolution& sol : {solver.solve_rx_rotation(rx), solver.solve_both_rotation(both), solver.solve(rx)}) {
+      for (const auto& c : sol.candidates) EXPECT_TRUE(std::isfinite(c.range_m) && c.position.allFinite()) << c.range_m;
+      EXPECT_TRUE(sol.status != SolveStatus::ok || !sol.candidates.empty());
+    }
+    EXPECT_NE(solver.solve_rx_rotation(rx).status, SolveStatus::ok);
+  }
+}
+
 }  // namespace
 }  // namespace v2vlp

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -25,6 +26,21 @@ std::string describe(const PhotodiodeData& s) {
   os << "photodiode sample t=" << s.time_s << " s (rx " << s.rx_station_id << " detector " << s.detector_id
      << ", tx " << s.tx_station_id << " led " << s.led_id << ")";
   return os.str();
+}
+
+// Why no Channel forms from this (finite, positive) emitter and some ego detector, if none does.
+std::optional<RejectReason> channel_out_of_range(const Emitter& emitter, const VehicleConfig& ego) {
+  for (const auto& d : ego.detectors) {
+    try {
+      (void)Channel(emitter, d.detector);
+    } catch (const std::invalid_argument&) {
+      // Every factor is finite and > 0 here: the product overflowed when its logarithm is > 0.
+      const double log_k = std::log(emitter.power_w) + std::log(emitter.lambertian_order + 1.0) +
+                           std::log(d.detector.area_m2) + std::log(d.detector.gain);
+      return log_k > 0.0 ? RejectReason::non_finite : RejectReason::non_positive;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -172,6 +188,10 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
       reject(RejectReason::non_finite, b.station_id, led + ": a NaN/inf parameter");
     } else if (e.emitter.power_w <= 0.0 || e.emitter.lambertian_order <= 0.0) {
       reject(RejectReason::non_positive, b.station_id, led + ": power_w and lambertian_order must be > 0");
+    } else if (const auto bad = channel_out_of_range(e.emitter, ego_)) {
+      // Valid factors whose product K = P_t A g (m+1) / 2pi with an ego photodiode under- or
+      // overflows: the estimators' Channel would throw on it.
+      reject(*bad, b.station_id, led + ": its channel constant with the ego's photodiodes under- or overflows");
     } else {
       emitters.push_back(e);
     }
@@ -190,7 +210,14 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
       // this displacement is relative to it.
       if (prev.segment == 0) prev = {prev.time_s, prev.yaw, Eigen::Vector2d::Zero(), next_segment_++};
       const Pose2 prev_pose{prev.odometry, prev.yaw};
-      st.beacons.push_back({b.time_s, yaw, prev_pose.to_world(b.displacement_m), prev.segment});
+      const Eigen::Vector2d odometry = prev_pose.to_world(b.displacement_m);
+      if (odometry.allFinite()) {
+        st.beacons.push_back({b.time_s, yaw, odometry, prev.segment});
+      } else {
+        // A displacement so large that the integrated position overflows: no odometry across it.
+        reject(RejectReason::non_finite, b.station_id, what + ": its displacement overflows the odometry");
+        st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0});
+      }
     } else {
       st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0});
     }

@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastcdr/exceptions/Exception.h>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -23,6 +24,22 @@ std::map<dds::DomainParticipant*, std::weak_ptr<Topics>>& registry() {
   static std::map<dds::DomainParticipant*, std::weak_ptr<Topics>> r;
   return r;
 }
+
+// The generated deserialize catches only NotEnoughMemoryException: a payload with an unexpected
+// encapsulation kind throws BadParamException out of it, and so out of take_next_sample in a
+// listener, ending the process on one malformed sample from any peer (found by
+// fuzz/frame_matcher_fuzz). Here it is a failed deserialization, which Fast DDS drops.
+template <class Generated>
+class CheckedType final : public Generated {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return Generated::deserialize(payload, data);
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+      return false;
+    }
+  }
+};
 }  // namespace
 
 void register_types() {
@@ -45,10 +62,10 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
   // races with the rest of the process (see idl/strip_type_registration.cmake).
   register_types();
   std::pair<const char*, dds::TypeSupport> wanted[4] = {
-      {kBeaconTopic, dds::TypeSupport(new msg::BeaconPubSubType())},
-      {kPhotodiodeTopic, dds::TypeSupport(new msg::PhotodiodeSamplePubSubType())},
-      {kRelativePoseTopic, dds::TypeSupport(new msg::RelativePosePubSubType())},
-      {kGroundTruthTopic, dds::TypeSupport(new msg::GroundTruthPubSubType())},
+      {kBeaconTopic, dds::TypeSupport(new CheckedType<msg::BeaconPubSubType>())},
+      {kPhotodiodeTopic, dds::TypeSupport(new CheckedType<msg::PhotodiodeSamplePubSubType>())},
+      {kRelativePoseTopic, dds::TypeSupport(new CheckedType<msg::RelativePosePubSubType>())},
+      {kGroundTruthTopic, dds::TypeSupport(new CheckedType<msg::GroundTruthPubSubType>())},
   };
   try {
     for (int i = 0; i < 4; ++i) {

@@ -87,7 +87,7 @@ msg::RelativePose to_msg(const RelativePoseEstimate& p) {
   m.y_left_m(p.position_body.y());
   // Clockwise on the wire, (-180, 180].
   m.relative_heading_deg(rad_to_deg(wrap_pi(-p.relative_yaw)));
-  m.range_m(p.position_body.norm());
+  m.range_m(std::hypot(p.position_body.x(), p.position_body.y()));  // norm() squares: overflows beyond 1e154 m
   m.bearing_deg(rad_to_deg(wrap_pi(-std::atan2(p.position_body.y(), p.position_body.x()))));
   std::array<double, 4> cov{0.0, 0.0, 0.0, 0.0};
   if (p.covariance) cov = {(*p.covariance)(0, 0), (*p.covariance)(0, 1), (*p.covariance)(1, 0), (*p.covariance)(1, 1)};

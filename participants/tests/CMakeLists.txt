@@ -5,6 +5,7 @@ add_executable(v2vlp_participants_tests
   estimator_test.cpp
   window_pose_estimator_test.cpp
   replay_log_test.cpp
+  wire_test.cpp
   service_test.cpp
 )
 target_link_libraries(v2vlp_participants_tests PRIVATE v2vlp::participants GTest::gtest_main v2vlp::warnings)

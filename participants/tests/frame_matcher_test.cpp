@@ -288,4 +288,61 @@ TEST(FrameMatcher, InvalidOptionsThrowNamingTheField) {
   EXPECT_THROW(FrameMatcher(bad, FrameMatcherOptions{}), std::invalid_argument);
 }
 
+// Found by fuzz/frame_matcher_fuzz: an LED whose power and order are each valid but whose channel
+// constant K = P_t A g (m+1) / 2pi with the ego's photodiode underflows (a subnormal power) or
+// overflows was matched, and the estimator's Channel then threw out of the localization service.
+TEST(FrameMatcher, RefusesAnLedWhoseChannelConstantUnderOrOverflowsAndKeepsTheOthers) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 10.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 10.0));
+  BeaconData b = beacon(kNeighbour, 0.0, 20.0);
+  b.emitters.push_back(b.emitters.front());
+  b.emitters.back().led_id = 5;
+  b.emitters.back().emitter.power_w = 1e-320;  // > 0, but K underflows to 0
+  b.emitters.push_back(b.emitters.front());
+  b.emitters.back().led_id = 6;
+  b.emitters.back().emitter.power_w = 1e300;  // finite, but K overflows to inf
+  b.emitters.back().emitter.lambertian_order = 1e300;
+  f.matcher.add_beacon(b);
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 20.0));
+  b.time_s = 0.2;  // the next beacon lists them again
+  f.matcher.add_beacon(b);
+  f.matcher.add_beacon(beacon(kEgo, 0.2, 10.0));
+
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.15, 1e-6, kNeighbour, 5)).empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.16, 1e-6, kNeighbour, 6)).empty());
+  const auto matched = f.matcher.add_sample(sample(0.17, 1e-6, kNeighbour, 0));
+  ASSERT_EQ(matched.size(), 1u);
+  EXPECT_NO_THROW((void)Channel(matched[0].emitter.emitter, matched[0].detector.detector));
+
+  const InputStats& s = f.matcher.stats();
+  EXPECT_EQ(s.count(RejectReason::non_positive), 2u);  // LED 5 in both of its beacons
+  EXPECT_EQ(s.count(RejectReason::non_finite), 2u);    // LED 6 likewise
+  EXPECT_EQ(s.count(RejectReason::unknown_emitter), 2u);
+  EXPECT_EQ(s.beacons_accepted, 6u);  // the beacons themselves are kept
+}
+
+// Found by fuzz/frame_matcher_fuzz: finite but huge displacements (1e308 m) made the integrated
+// odometry infinite; a matched sample then carried an infinite position into the estimators (and
+// their "did the link move" test, inf - inf = NaN, passed).
+TEST(FrameMatcher, AnOdometryThatWouldOverflowIsDroppedAndTheSamplesKeepFiniteOdometry) {
+  Fixture f;
+  constexpr double kHuge = 1e308;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 90.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 90.0, {kHuge, 0.0}, 0.01));  // 1e308 east: finite
+  f.matcher.add_beacon(beacon(kEgo, 0.2, 90.0, {kHuge, 0.0}, 0.01));  // 2e308: overflows
+  f.matcher.add_beacon(beacon(kEgo, 0.3, 90.0, {1.0, 0.0}, 0.01));    // the chain restarts
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 270.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.3, 270.0));
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::non_finite), 1u);
+  EXPECT_EQ(f.matcher.stats().beacons_accepted, 6u);  // the headings are kept
+
+  for (const double t : {0.05, 0.15, 0.25}) {
+    const auto m = f.matcher.add_sample(sample(t));
+    ASSERT_EQ(m.size(), 1u) << t;
+    EXPECT_TRUE(m[0].rx_odometry.allFinite()) << t;
+    EXPECT_EQ(m[0].rx_segment == 0, t == 0.15) << t;  // no odometry across the overflowing step only
+  }
+}
+
 }  // namespace

@@ -171,4 +171,44 @@ TEST_F(ServiceTest, PublishesCorrectRelativePosesFromBeaconsAndSamplesOverDds) {
   EXPECT_GT(ok, 50);
 }
 
+// A vehicle that leaves: its beacon instance is disposed, and a reader sees that at once.
+TEST_F(ServiceTest, ADisposedBeaconInstanceReachesTheReaders) {
+  OwnedParticipant writer_side(domain()), reader_side(domain());
+  BeaconSubscription reader(reader_side.get(), {});
+  BeaconPublisher beacons(writer_side.get());
+  ASSERT_TRUE(wait_until([&] { return beacons.matched_readers() == 1 && reader.matched_writers() == 1; }, kMatchTimeout));
+  BeaconData b;
+  b.station_id = 7;
+  b.time_s = 1.0;
+  ASSERT_TRUE(beacons.publish(b));
+  ASSERT_TRUE(wait_until([&] { return reader.received() == 1; }, kMatchTimeout));
+  ASSERT_TRUE(beacons.dispose(7));
+  EXPECT_TRUE(wait_until([&] { return reader.disposed() == 1; }, kMatchTimeout));
+  EXPECT_EQ(reader.received(), 1u);  // a dispose is no beacon
+}
+
+// Found by fuzz/frame_matcher_fuzz: the generated type support let fastcdr's BadParamException
+// (a payload whose encapsulation kind is not CDR) escape from deserialize, i.e. from
+// take_next_sample inside a listener: one malformed sample from any peer ended the process.
+TEST_F(ServiceTest, AMalformedPayloadFailsToDeserializeInsteadOfThrowing) {
+  OwnedParticipant p(domain());
+  const auto topics = Topics::attach(p.get());
+  dds::TypeSupport type = p.get().find_type("v2vlp::msg::Beacon");
+  ASSERT_FALSE(type.empty());
+  msg::Beacon sent;
+  sent.station_id(7);
+  sent.heading_deg(12.5);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type->m_typeSize);
+  ASSERT_TRUE(type->serialize(&sent, &payload));
+  msg::Beacon received;
+  ASSERT_TRUE(type->deserialize(&payload, &received));
+  EXPECT_EQ(received.station_id(), 7u);
+  EXPECT_EQ(received.heading_deg(), 12.5);
+
+  payload.data[1] = 0x04;  // encapsulation kind 4: not a CDR kind fastcdr knows
+  bool ok = true;
+  EXPECT_NO_THROW(ok = type->deserialize(&payload, &received));
+  EXPECT_FALSE(ok);
+}
+
 }  // namespace
