@@ -27,6 +27,7 @@
 #include "options.hpp"
 #include "v2vlp/evaluation/evaluate.hpp"
 #include "v2vlp/evaluation/report.hpp"
+#include "v2vlp/evaluation/targets.hpp"
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/topics.hpp"
@@ -139,6 +140,7 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   loop.duration_s = settings.duration_s;
   loop.label = label;
   const auto result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
+  diagnostics.close();
   recorder.drain(kDrainIdle, kDrainLimit);
   const vp::ServiceStats stats = localizers.totals();
   localizers.clear();
@@ -348,11 +350,20 @@ int run_demo(int argc, char** argv) {
   std::vector<ev::RunInput> inputs;
   for (const auto& f : done) inputs.push_back(ev::load_run(f));
   const ev::Report report = ev::evaluate(inputs, ev::Options{});
-  const ev::WrittenFiles written = ev::write_report(report, out, vm.count("no-plots") == 0);
+  // Issue 6's targets are stated for the urban scenario: checked there, under this run's lighting.
+  const ev::Lighting lighting = settings.lighting == sb::Lighting::day ? ev::Lighting::day : ev::Lighting::night;
+  std::vector<ev::TargetsCheck> targets;
+  for (const ev::RunResult& run : report.runs)
+    if (run.scenario == "urban") targets.push_back(ev::check_targets(run, lighting, report.options));
+  const ev::WrittenFiles written = ev::write_report(report, out, vm.count("no-plots") == 0, &targets);
   for (const auto& w : written.warnings) std::cerr << "v2vlp demo: warning: " << w << "\n";
   for (const ev::RunResult& run : report.runs) {
     for (const auto& msg : run.rejected) std::cerr << "v2vlp demo: " << msg << "\n";
     std::cout << "## " << run.scenario << " / " << run.fleet << "\n\n" << ev::run_table_markdown(run) << "\n";
+    for (const ev::TargetsCheck& c : targets)
+      if (c.scenario == run.scenario && c.fleet == run.fleet)
+        std::cout << "Targets (issue 6), " << c.scenario << " / " << c.fleet << ", " << ev::to_string(c.lighting)
+                  << ":\n\n" << ev::targets_markdown(c) << "\n";
   }
   std::cout << "report: " << written.report_json << "\n        " << written.report_md << "\n";
   for (const auto& p : written.plots) std::cout << "plot:   " << p << "\n";

@@ -40,9 +40,11 @@ Inputs (columns found by name):
 Per method: count (poses with a position that matched the truth), coverage, median, p95 and
 RMSE of the error, error versus true range (bins), share of ambiguous outputs, and when the
 columns exist crlb_m, error_over_crlb, candidate_correct_share, nees_mean; the same for the
-active zone (true range <= 30 m and |y| <= 1.5 lane widths). Percentiles interpolate linearly
-between order statistics (numpy's default). A pose without truth for either vehicle at its
-time is counted as unmatched, not evaluated.
+active zone (true range <= 30 m and |y| <= 1.5 lane widths) and for the near slice (true
+range <= 10 m, --near-range: the slice issue 6's targets are stated on; report.md shows it as
+a second table per run). Percentiles interpolate linearly between order statistics (numpy's
+default). A pose without truth for either vehicle at its time is counted as unmatched, not
+evaluated.
 
 Writes into --out: report.json, report.md, error_cdf.png, error_vs_range.png, top_view.png
 (and plot_data/ with the plotted data and the gnuplot script). Prints the table and the paths.
@@ -76,6 +78,8 @@ static int run_eval(int argc, char** argv) {
        "active zone lateral half-width [lane widths]")
       ("zone-range", po::value(&options.active_zone_range_m)->default_value(options.active_zone_range_m),
        "active zone range [m]")
+      ("near-range", po::value(&options.near_range_m)->default_value(options.near_range_m),
+       "near slice: true range up to this [m]")
       ("range-bin", po::value(&options.range_bin_m)->default_value(options.range_bin_m), "error-versus-range bin [m]")
       ("truth-max-gap", po::value(&options.truth.max_gap_s)->default_value(options.truth.max_gap_s),
        "truth samples farther apart than this are a gap, not interpolated [s]")

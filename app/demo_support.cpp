@@ -96,6 +96,38 @@ FitDiagnostics::Key FitDiagnostics::key(double t, std::uint32_t ego, std::uint32
   return {ego, nb, method, std::llround(t * 1e6)};  // microseconds: sample times are multiples of ms
 }
 
+FitDiagnostics::Pending::Pending(const vp::WindowFitReport& r)
+    : time_s(r.time_s), ego(r.ego_station_id), neighbour(r.neighbour_station_id), method(r.method), solver(r.solver),
+      neighbour_config(*r.problem.neighbour), ego_motion(*r.problem.ego_motion),
+      neighbour_motion(*r.problem.neighbour_motion), problem(r.problem), chosen(r.result.state.position) {
+  problem.neighbour = &neighbour_config;
+  problem.ego_motion = &ego_motion;
+  problem.neighbour_motion = &neighbour_motion;
+}
+
+void FitDiagnostics::on_step_end(double t) {
+  std::vector<std::unique_ptr<Pending>> ready;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    truth_until_s_ = t;
+    while (!pending_.empty() && pending_.front()->time_s <= t + 1e-9) {
+      ready.push_back(std::move(pending_.front()));
+      pending_.pop_front();
+    }
+  }
+  for (const auto& p : ready) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen});
+}
+
+void FitDiagnostics::close() {
+  std::deque<std::unique_ptr<Pending>> rest;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closed_ = true;
+    rest.swap(pending_);
+  }
+  for (const auto& p : rest) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen});
+}
+
 void FitDiagnostics::on_ground_truth(const sb::GroundTruth& g) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto& h = truth_[g.station_id];
@@ -123,26 +155,42 @@ std::optional<Pose2> FitDiagnostics::truth_at(std::uint32_t station, double t) c
 
 void FitDiagnostics::on_fit(const vp::WindowFitReport& r) {
   if (!r.published) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (truth_until_s_ < r.time_s - 1e-9 && !closed_) {
+      // Fits of one service come in time order, of several services nearly so: keep the queue
+      // sorted by time so that a step's end takes exactly the fits it can diagnose.
+      auto p = std::make_unique<Pending>(r);
+      const auto at = std::upper_bound(pending_.begin(), pending_.end(), p->time_s,
+                                       [](double t, const std::unique_ptr<Pending>& q) { return t < q->time_s; });
+      pending_.insert(at, std::move(p));
+      return;
+    }
+  }
+  diagnose({r.time_s, r.ego_station_id, r.neighbour_station_id, r.method, r.solver, r.problem, r.result.state.position});
+}
+
+void FitDiagnostics::diagnose(const Fit& f) {
   std::optional<Pose2> ego, nb;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ego = truth_at(r.ego_station_id, r.time_s);
-    nb = truth_at(r.neighbour_station_id, r.time_s);
+    ego = truth_at(f.ego, f.time_s);
+    nb = truth_at(f.neighbour, f.time_s);
     if (!ego || !nb) {
       ++without_truth_;
       return;
     }
   }
   const RelativeState truth{ego->to_body(nb->position), wrap_pi(nb->yaw - ego->yaw)};
-  const Eigen::Matrix3d bound = r.solver.crlb(r.problem, truth);
+  const Eigen::Matrix3d bound = f.solver.crlb(f.problem, truth);
   Entry e;
   e.crlb_m = std::sqrt(bound(0, 0) + bound(1, 1));
-  const auto from_truth = r.solver.estimate(r.problem, {truth});
+  const auto from_truth = f.solver.estimate(f.problem, {truth});
   e.candidate_correct = (from_truth.status == WindowEstimator::Status::ok ||
                          from_truth.status == WindowEstimator::Status::ambiguous) &&
-                        (from_truth.state.position - r.result.state.position).norm() < 1e-3;
+                        (from_truth.state.position - f.chosen).norm() < 1e-3;
   std::lock_guard<std::mutex> lock(mutex_);
-  entries_[key(r.time_s, r.ego_station_id, r.neighbour_station_id, r.method)] = e;
+  entries_[key(f.time_s, f.ego, f.neighbour, f.method)] = e;
 }
 
 const FitDiagnostics::Entry* FitDiagnostics::find(double t, std::uint32_t ego, std::uint32_t nb,

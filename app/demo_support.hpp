@@ -83,16 +83,44 @@ class FitDiagnostics final : public sim_bridge::BridgeSink {
     bool candidate_correct = false;
   };
   void on_ground_truth(const sim_bridge::GroundTruth& g) override;
-  // For LocalizationServiceOptions::window.on_fit; thread-safe. Published fits only.
+  void on_step_end(double time_s) override;  // every vehicle's truth up to time_s is in
+  // For LocalizationServiceOptions::window.on_fit; thread-safe. Published fits only. The bridge
+  // emits a step's truth after that step's samples, so a fit may come first: it is copied and
+  // diagnosed at that step's end (waiting would stall: the bridge waits for the services).
   void on_fit(const participants::WindowFitReport& r);
+  void close();  // the bridge has stopped: diagnoses what is left
   const Entry* find(double time_s, std::uint32_t ego, std::uint32_t neighbour, const std::string& method) const;
   std::uint64_t without_truth() const;  // published fits whose time the truth did not cover
 
  private:
+  // A fit waiting for its truth: copies of everything its problem points to.
+  struct Pending {
+    double time_s;
+    std::uint32_t ego, neighbour;
+    std::string method;
+    WindowEstimator solver;
+    VehicleConfig neighbour_config;
+    LocalTrajectory ego_motion, neighbour_motion;
+    WindowProblem problem;
+    Eigen::Vector2d chosen;
+    explicit Pending(const participants::WindowFitReport& r);
+  };
+  struct Fit {  // what a diagnosis needs, borrowed
+    double time_s;
+    std::uint32_t ego, neighbour;
+    const std::string& method;
+    const WindowEstimator& solver;
+    const WindowProblem& problem;
+    Eigen::Vector2d chosen;
+  };
+  void diagnose(const Fit& f);
   std::optional<Pose2> truth_at(std::uint32_t station, double t) const;  // mutex held
   using Key = std::tuple<std::uint32_t, std::uint32_t, std::string, long long>;
   static Key key(double time_s, std::uint32_t ego, std::uint32_t neighbour, const std::string& method);
   mutable std::mutex mutex_;
+  double truth_until_s_ = -1e300;
+  bool closed_ = false;
+  std::deque<std::unique_ptr<Pending>> pending_;
   std::map<std::uint32_t, std::deque<std::pair<double, Pose2>>> truth_;
   std::map<Key, Entry> entries_;
   std::uint64_t without_truth_ = 0;

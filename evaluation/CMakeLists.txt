@@ -9,6 +9,7 @@ add_library(v2vlp_evaluation
   src/evaluate.cpp
   src/report.cpp
   src/plots.cpp
+  src/targets.cpp
 )
 add_library(v2vlp::evaluation ALIAS v2vlp_evaluation)
 set_target_properties(v2vlp_evaluation PROPERTIES EXPORT_NAME evaluation POSITION_INDEPENDENT_CODE ON)

@@ -38,7 +38,7 @@ using PairKey = std::pair<std::uint32_t, std::uint32_t>;  // (ego, neighbour)
 struct LinkInstant {
   std::uint32_t ego, neighbour;
   double time_s;
-  bool in_zone;
+  bool in_zone, near;
 };
 
 // Statistics of one subset of one method's matched poses (+ its coverage, computed apart).
@@ -138,6 +138,7 @@ void Options::validate() const {
   require_positive(lane_width_m, "lane_width_m");
   require_positive(active_zone_lanes, "active_zone_lanes");
   require_positive(active_zone_range_m, "active_zone_range_m");
+  require_positive(near_range_m, "near_range_m");
   require_positive(range_bin_m, "range_bin_m");
   require_positive(gnss_diff_period_s, "gnss_diff_period_s");
 }
@@ -205,6 +206,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   const auto in_zone = [&](const Eigen::Vector2d& rel) {
     return rel.norm() <= options.active_zone_range_m && std::abs(rel.y()) <= zone_half_width;
   };
+  const auto is_near = [&](const Eigen::Vector2d& rel) { return rel.norm() <= options.near_range_m; };
   // The neighbour's true centre in the ego's body frame at time t, or the reason there is none.
   const auto true_relative = [&](std::uint32_t ego, std::uint32_t nb, double t,
                                  TruthTrajectories::Status& status) -> std::optional<Eigen::Vector2d> {
@@ -256,6 +258,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     mp.truth = *rel;
     mp.true_range_m = rel->norm();
     mp.in_active_zone = in_zone(*rel);
+    mp.near = is_near(*rel);
     mp.crlb_m = p.crlb_m;
     mp.candidate_correct = p.candidate_correct;
     if (p.has_position) {
@@ -280,7 +283,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     }
   }
 
-  // Link instants, deduplicated, with their zone membership from the truth.
+  // Link instants, deduplicated, with their zone and near membership from the truth.
   std::vector<LinkInstant> links;
   if (run.links) {
     std::set<std::tuple<std::uint32_t, std::uint32_t, double>> seen;
@@ -289,11 +292,13 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
       TruthTrajectories::Status status;
       const auto rel = l.ego == l.neighbour ? std::nullopt : true_relative(l.ego, l.neighbour, l.time_s, status);
       if (!rel) ++out.link_instants_without_truth;
-      links.push_back({l.ego, l.neighbour, l.time_s, rel && in_zone(*rel)});
+      links.push_back({l.ego, l.neighbour, l.time_s, rel && in_zone(*rel), rel && is_near(*rel)});
     }
     out.link_instants = links.size();
     out.active_zone_link_instants =
         static_cast<std::size_t>(std::count_if(links.begin(), links.end(), [](const LinkInstant& l) { return l.in_zone; }));
+    out.near_link_instants =
+        static_cast<std::size_t>(std::count_if(links.begin(), links.end(), [](const LinkInstant& l) { return l.near; }));
   }
 
   double max_range = 0.0;
@@ -301,12 +306,13 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   const auto n_bins = static_cast<std::size_t>(std::floor(max_range / options.range_bin_m)) + 1;
 
   for (auto& [name, m] : methods) {
-    std::vector<const MatchedPose*> all, zone;
+    std::vector<const MatchedPose*> all, zone, near;
     std::vector<std::vector<double>> bin_errors(n_bins);
     for (const auto& mp : out.matched) {
       if (mp.method != name) continue;
       all.push_back(&mp);
       if (mp.in_active_zone) zone.push_back(&mp);
+      if (mp.near) near.push_back(&mp);
       if (mp.has_position) {
         const auto b = std::min(n_bins - 1, static_cast<std::size_t>(std::floor(mp.true_range_m / options.range_bin_m)));
         bin_errors[b].push_back(mp.error_m);
@@ -320,12 +326,13 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     m.all.outputs = m.rows;
     m.all.ambiguous_share = share(ambiguous, m.rows);
     m.active_zone = subset_stats(zone);
+    m.near = subset_stats(near);
     for (std::size_t b = 0; b < n_bins; ++b)
       m.by_range.push_back({options.range_bin_m * static_cast<double>(b), options.range_bin_m * static_cast<double>(b + 1),
                             error_stats(bin_errors[b])});
 
     if (run.links) {
-      std::size_t covered = 0, covered_zone = 0;
+      std::size_t covered = 0, covered_zone = 0, covered_near = 0;
       const auto& per_pair = pose_times[name];
       for (const LinkInstant& l : links) {
         const auto it = per_pair.find({l.ego, l.neighbour});
@@ -338,6 +345,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
         if (hit) {
           ++covered;
           if (l.in_zone) ++covered_zone;
+          if (l.near) ++covered_near;
         }
       }
       m.all.link_instants = *out.link_instants;
@@ -346,6 +354,9 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
       m.active_zone.link_instants = *out.active_zone_link_instants;
       m.active_zone.covered_link_instants = covered_zone;
       m.active_zone.coverage = share(covered_zone, *out.active_zone_link_instants);
+      m.near.link_instants = *out.near_link_instants;
+      m.near.covered_link_instants = covered_near;
+      m.near.coverage = share(covered_near, *out.near_link_instants);
     }
   }
 

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "v2vlp/evaluation/plots.hpp"
+#include "v2vlp/evaluation/targets.hpp"
 
 namespace v2vlp::evaluation {
 
@@ -64,6 +65,7 @@ Json method_json(const MethodResult& m) {
   }
   j["error_vs_range"] = std::move(bins);
   j["active_zone"] = stats_json(m.active_zone, true);
+  j["near"] = stats_json(m.near, true);
   return j;
 }
 
@@ -89,6 +91,7 @@ Json inputs_json(const RunResult& r) {
   j["unmatched_neighbour_is_ego"] = r.unmatched_self;
   j["link_instants"] = count(r.link_instants);
   j["active_zone_link_instants"] = count(r.active_zone_link_instants);
+  j["near_link_instants"] = count(r.near_link_instants);
   j["link_instants_without_truth"] = r.links_source.empty() ? Json(nullptr) : Json(r.link_instants_without_truth);
   j["top_view_ego"] = r.top_view_ego ? Json(*r.top_view_ego) : Json(nullptr);
   return j;
@@ -116,6 +119,12 @@ Json definitions_json(const Options& o) {
                 "true neighbour centre within %g m of the ego centre and |y_left| <= %g m (%g lane widths of %g m)",
                 o.active_zone_range_m, o.active_zone_half_width_m(), o.active_zone_lanes, o.lane_width_m);
   d["active_zone"] = zone;
+  char near[256];
+  std::snprintf(near, sizeof near,
+                "true neighbour centre within %g m of the ego centre, any direction (issue 6's targets: links within "
+                "10 m); decided from the truth, coverage over the link instants in that range",
+                o.near_range_m);
+  d["near"] = near;
   d["ambiguous_share"] = "outputs with status ambiguous over all outputs of the method";
   d["crlb_m"] = "median of the Cramer-Rao bound's position standard deviation (crlb_m column)";
   d["error_over_crlb"] = "median of error / crlb_m";
@@ -132,6 +141,7 @@ Json settings_json(const Options& o) {
   s["active_zone_lanes"] = number(o.active_zone_lanes);
   s["active_zone_half_width_m"] = number(o.active_zone_half_width_m());
   s["active_zone_range_m"] = number(o.active_zone_range_m);
+  s["near_range_m"] = number(o.near_range_m);
   s["range_bin_m"] = number(o.range_bin_m);
   s["gnss_diff_period_s"] = number(o.gnss_diff_period_s);
   s["truth_max_gap_s"] = number(o.truth.max_gap_s);
@@ -153,9 +163,37 @@ void write_file(const std::filesystem::path& p, const std::string& text) {
   if (!f) throw std::runtime_error(p.string() + ": cannot write");
 }
 
+Json targets_json(const std::vector<TargetsCheck>& checks) {
+  Json a = Json::array();
+  for (const TargetsCheck& c : checks)
+    for (const Target& t : c.targets) {
+      Json j;
+      j["scenario"] = c.scenario;
+      j["fleet"] = c.fleet;
+      j["lighting"] = to_string(c.lighting);
+      j["method"] = c.method;
+      j["subset"] = "near";
+      j["target"] = t.name;
+      j["description"] = t.description;
+      j["comparison"] = t.at_least ? ">=" : "<=";
+      j["threshold"] = number(t.threshold);
+      j["value"] = number(t.value);  // null when not measured (or an infinite ratio: see detail)
+      j["verdict"] = to_string(t.verdict);
+      j["detail"] = t.detail;
+      a.push_back(std::move(j));
+    }
+  return a;
+}
+
+std::string target_value_cell(const Target& t) {
+  if (!t.value) return "–";
+  if (std::isinf(*t.value)) return "inf";
+  return cell(t.value, t.name.rfind("median_ratio", 0) == 0 ? 1 : 3);
+}
+
 }  // namespace
 
-std::string report_json(const Report& report) {
+std::string report_json(const Report& report, const std::vector<TargetsCheck>* targets) {
   Json j;
   j["generator"] = "v2vlp eval";
   j["definitions"] = definitions_json(report.options);
@@ -170,6 +208,7 @@ std::string report_json(const Report& report) {
     scenarios[r.scenario][r.fleet] = std::move(run);
   }
   j["scenarios"] = std::move(scenarios);
+  if (targets) j["targets"] = targets_json(*targets);
   return j.dump(2) + "\n";
 }
 
@@ -190,7 +229,40 @@ std::string run_table_markdown(const RunResult& r) {
   return md.str();
 }
 
-std::string report_markdown(const Report& report) {
+std::string near_table_markdown(const RunResult& r, const Options& o) {
+  std::ostringstream md;
+  md << "Within " << o.near_range_m << " m (the targets' slice):\n\n"
+     << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | CRLB [m] | error/CRLB | candidate correct |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const MethodResult& m : r.methods) {
+    const SubsetStats& n = m.near;
+    md << "| " << m.method << " | " << n.errors.count << " | " << cell(n.coverage, 3) << " | "
+       << cell(n.errors.median_m, 3) << " | " << cell(n.errors.p95_m, 3) << " | " << cell(n.errors.rmse_m, 3) << " | "
+       << cell(n.crlb_m, 3) << " | " << cell(n.error_over_crlb, 2) << " | " << cell(n.candidate_correct_share, 3)
+       << " |\n";
+  }
+  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – |\n";
+  return md.str();
+}
+
+std::string targets_markdown(const TargetsCheck& c) {
+  std::ostringstream md;
+  if (c.targets.empty()) {
+    md << "No targets for fleet " << c.fleet << " by " << to_string(c.lighting) << ".\n";
+    return md.str();
+  }
+  md << "| target (" << c.method << ", within " << c.near_range_m << " m) | measured | threshold | verdict | detail |\n"
+     << "|---|---:|---:|---|---|\n";
+  for (const Target& t : c.targets) {
+    md << "| " << t.description << " | " << target_value_cell(t) << " | " << (t.at_least ? "≥ " : "≤ ")
+       << cell(t.threshold, t.name.rfind("median_ratio", 0) == 0 ? 1 : t.name == "coverage" ? 2 : 3) << " | "
+       << (t.verdict == Verdict::fail ? "**fail**" : to_string(t.verdict)) << " | " << t.detail << " |\n";
+  }
+  md << "\n" << c.passed() << " passed, " << c.failed() << " failed, " << c.not_measured() << " not measured.\n";
+  return md.str();
+}
+
+std::string report_markdown(const Report& report, const std::vector<TargetsCheck>* targets) {
   std::ostringstream md;
   const Options& o = report.options;
   md << "# v2vlp accuracy report\n\n"
@@ -206,6 +278,7 @@ std::string report_markdown(const Report& report) {
        << " s).\n";
   for (const RunResult& r : report.runs) {
     md << "\n## " << r.scenario << " / " << r.fleet << "\n\n" << run_table_markdown(r);
+    md << "\n" << near_table_markdown(r, o);
     md << "\nInputs: " << r.pose_rows << " pose rows (" << r.poses_source << "), " << r.truth_rows << " truth rows ("
        << r.truth_source << ")";
     if (r.link_instants) md << ", " << *r.link_instants << " link instants (" << r.links_source << ")";
@@ -216,10 +289,23 @@ std::string report_markdown(const Report& report) {
        << r.unmatched_outside_span << " outside its span, " << r.unmatched_in_gap << " in gaps, "
        << r.unmatched_unknown_station << " unknown station, " << r.unmatched_self << " neighbour = ego).\n";
   }
+  if (targets) {
+    md << "\n## Targets (issue 6)\n\n"
+       << "Issue 6's targets (urban scenario, links within " << o.near_range_m
+       << " m), measured on the window method's near slice. Ratios compare medians with the best two-sample method "
+          "(rx_rotation, tx_rotation, both_rotation, range_change: the lowest near median over at least "
+       << kMinComparisonPoses << " poses) and with gnss_diff (at least " << kMinComparisonPoses
+       << " poses). A figure that cannot be computed is not measured, never a pass.\n";
+    if (targets->empty()) md << "\nNo run to check (the targets are for the urban scenario).\n";
+    for (const TargetsCheck& c : *targets)
+      md << "\n### " << c.scenario << " / " << c.fleet << " (" << to_string(c.lighting) << ")\n\n"
+         << targets_markdown(c);
+  }
   return md.str();
 }
 
-WrittenFiles write_report(const Report& report, const std::string& out_dir, bool plots) {
+WrittenFiles write_report(const Report& report, const std::string& out_dir, bool plots,
+                          const std::vector<TargetsCheck>* targets) {
   namespace fs = std::filesystem;
   WrittenFiles w;
   std::error_code ec;
@@ -228,8 +314,8 @@ WrittenFiles write_report(const Report& report, const std::string& out_dir, bool
   const fs::path out(out_dir);
   w.report_json = (out / "report.json").string();
   w.report_md = (out / "report.md").string();
-  write_file(w.report_json, report_json(report));
-  write_file(w.report_md, report_markdown(report));
+  write_file(w.report_json, report_json(report, targets));
+  write_file(w.report_md, report_markdown(report, targets));
   if (plots) {
     for (const RunResult& r : report.runs) {
       const PlotFiles p = write_plots(r, report.options, (out / r.plot_dir).lexically_normal().string());

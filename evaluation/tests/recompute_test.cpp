@@ -1,8 +1,9 @@
 // The report's numbers can be recomputed from poses.csv and truth.csv alone (gnss_diff: from
 // gnss.csv, truth.csv and links.csv): this test writes
 // the files, runs the evaluation from them, and recomputes the median, RMSE and count per
-// method with its own small parser and its own interpolation (unwrapped headings in
-// degrees rather than yaw differences), then compares with report.json as written.
+// method, over all poses and over the near slice (true range <= 10 m), with its own small
+// parser and its own interpolation (unwrapped headings in degrees rather than yaw
+// differences), then compares with report.json as written.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -58,7 +59,30 @@ bool truth_at(const std::vector<Sample>& s, double t, double& e, double& n, doub
   return true;
 }
 
-TEST(Recompute, MedianRmseAndCountOfTheReportFollowFromTheCsvFiles) {
+// Issue 6's slice, as report.json's definitions state it: the true range, any direction.
+constexpr double kNearRangeM = 10.0;
+
+struct Figures {
+  std::size_t count;
+  double median, rmse;
+};
+Figures figures(std::vector<double> e) {
+  std::sort(e.begin(), e.end());
+  const std::size_t n = e.size();
+  const double median = n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]);
+  double sq = 0.0;
+  for (double v : e) sq += v * v;
+  return {n, median, std::sqrt(sq / static_cast<double>(n))};
+}
+
+void expect_figures(const nlohmann::json& j, const std::vector<double>& errors) {
+  const Figures f = figures(errors);
+  EXPECT_EQ(j.at("count").get<std::size_t>(), f.count);
+  EXPECT_NEAR(j.at("median_m").get<double>(), f.median, kRecomputeTolerance);
+  EXPECT_NEAR(j.at("rmse_m").get<double>(), f.rmse, kRecomputeTolerance);
+}
+
+TEST(Recompute, MedianRmseAndCountOfTheReportAndItsNearSliceFollowFromTheCsvFiles) {
   test::ScratchDir dir;
   // Random poses at random times (between truth samples) with random offsets.
   std::mt19937 rng(20240611);
@@ -92,7 +116,7 @@ TEST(Recompute, MedianRmseAndCountOfTheReportFollowFromTheCsvFiles) {
     tracks[static_cast<std::uint32_t>(std::stoul(f[1]))].push_back({std::stod(f[0]), std::stod(f[2]), std::stod(f[3]), std::stod(f[4])});
   }
   for (auto& [id, s] : tracks) std::sort(s.begin(), s.end(), [](const Sample& a, const Sample& b) { return a.t < b.t; });
-  std::map<std::string, std::vector<double>> errors;
+  std::map<std::string, std::vector<double>> errors, near_errors;
   const auto pose_rows = split_file(poses);
   for (std::size_t i = 1; i < pose_rows.size(); ++i) {
     const auto& f = pose_rows[i];
@@ -101,24 +125,22 @@ TEST(Recompute, MedianRmseAndCountOfTheReportFollowFromTheCsvFiles) {
     if (!truth_at(tracks[std::stoul(f[1])], t, ee, en, ey) || !truth_at(tracks[std::stoul(f[2])], t, ne, nn, ny)) continue;
     const double de = ne - ee, dn = nn - en;
     const double fwd = std::cos(ey) * de + std::sin(ey) * dn, left = -std::sin(ey) * de + std::cos(ey) * dn;
-    errors[f[7]].push_back(std::hypot(std::stod(f[3]) - fwd, std::stod(f[4]) - left));
+    const double error = std::hypot(std::stod(f[3]) - fwd, std::stod(f[4]) - left);
+    errors[f[7]].push_back(error);
+    if (std::hypot(fwd, left) <= kNearRangeM) near_errors[f[7]].push_back(error);
   }
   ASSERT_EQ(errors.size(), 3u);
-  for (auto& [m, e] : errors) {
+  ASSERT_EQ(near_errors.size(), 3u);  // station 4 (9.4 m away) is near, station 2 (>= 10.2 m) is not
+  for (const auto& [m, e] : errors) {
     SCOPED_TRACE(m);
-    std::sort(e.begin(), e.end());
-    const std::size_t n = e.size();
-    const double median = n % 2 ? e[n / 2] : 0.5 * (e[n / 2 - 1] + e[n / 2]);
-    double sq = 0.0;
-    for (double v : e) sq += v * v;
-    const auto& mj = methods_json.at(m);
-    EXPECT_EQ(mj.at("count").get<std::size_t>(), n);
-    EXPECT_NEAR(mj.at("median_m").get<double>(), median, kRecomputeTolerance);
-    EXPECT_NEAR(mj.at("rmse_m").get<double>(), std::sqrt(sq / static_cast<double>(n)), kRecomputeTolerance);
+    expect_figures(methods_json.at(m), e);
+    ASSERT_GT(near_errors[m].size(), 10u);
+    ASSERT_LT(near_errors[m].size(), e.size());
+    expect_figures(methods_json.at(m).at("near"), near_errors[m]);
   }
 }
 
-TEST(Recompute, GnssDiffFiguresOfTheReportFollowFromTheGnssTruthAndLinksFiles) {
+TEST(Recompute, GnssDiffFiguresOfTheReportAndItsNearSliceFollowFromTheGnssTruthAndLinksFiles) {
   test::ScratchDir dir;
   // GNSS fixes every 0.05 s: the analytic centres plus random-walk errors (metres, as GNSS);
   // links of pairs (1, 2) and (1, 4) at random 10 ms instants.
@@ -157,7 +179,8 @@ TEST(Recompute, GnssDiffFiguresOfTheReportFollowFromTheGnssTruthAndLinksFiles) {
   const auto written = write_report(evaluate({load_run(files)}, options), dir.path("out"), false);
   std::ifstream report_in(written.report_json);
   const auto report = nlohmann::json::parse(report_in);
-  const auto& g = report.at("scenarios").at("recompute").at("single").at("methods").at("gnss_diff");
+  const auto& run = report.at("scenarios").at("recompute").at("single");
+  const auto& g = run.at("methods").at("gnss_diff");
 
   // Independent recomputation, following the documented definition.
   std::map<std::uint32_t, std::vector<Sample>> tracks, fixes;
@@ -174,13 +197,16 @@ TEST(Recompute, GnssDiffFiguresOfTheReportFollowFromTheGnssTruthAndLinksFiles) {
   std::map<std::uint32_t, std::vector<double>> instants;  // neighbour -> link times (ego is 1)
   const auto link_rows = split_file(links_path);
   for (std::size_t i = 1; i < link_rows.size(); ++i) instants[static_cast<std::uint32_t>(std::stoul(link_rows[i][2]))].push_back(std::stod(link_rows[i][0]));
-  std::vector<double> errors;
+  std::vector<double> errors, near_errors;
+  std::size_t near_instants = 0, near_covered = 0;
   for (auto& [nb, times] : instants) {
     std::sort(times.begin(), times.end());
     double last = -1e9;
+    std::vector<double> outputs;
     for (const double t : times) {
       if (t - last < options.gnss_diff_period_s - 1e-9) continue;  // at most one per 0.1 s
       last = t;
+      outputs.push_back(t);
       double ee, en, ey, ne, nn, ny, fe, fn, fy, ge, gn, gy;
       ASSERT_TRUE(truth_at(tracks[1], t, ee, en, ey) && truth_at(tracks[nb], t, ne, nn, ny));
       ASSERT_TRUE(truth_at(fixes[1], t, fe, fn, fy) && truth_at(fixes[nb], t, ge, gn, gy));
@@ -189,17 +215,28 @@ TEST(Recompute, GnssDiffFiguresOfTheReportFollowFromTheGnssTruthAndLinksFiles) {
       const double fwd = std::cos(ey) * de + std::sin(ey) * dn, left = -std::sin(ey) * de + std::cos(ey) * dn;
       const double tfwd = std::cos(ey) * te + std::sin(ey) * tn, tleft = -std::sin(ey) * te + std::cos(ey) * tn;
       errors.push_back(std::hypot(fwd - tfwd, left - tleft));
+      if (std::hypot(tfwd, tleft) <= kNearRangeM) near_errors.push_back(errors.back());
+    }
+    // Near coverage: a near link instant with an output within +-coverage_window_s.
+    for (const double t : times) {
+      double ee, en, ey, ne, nn, ny;
+      ASSERT_TRUE(truth_at(tracks[1], t, ee, en, ey) && truth_at(tracks[nb], t, ne, nn, ny));
+      if (std::hypot(ne - ee, nn - en) > kNearRangeM) continue;  // the range is the same in any frame
+      ++near_instants;
+      if (std::any_of(outputs.begin(), outputs.end(),
+                      [&](double o) { return std::abs(o - t) <= options.coverage_window_s; }))
+        ++near_covered;
     }
   }
   ASSERT_GT(errors.size(), 30u);
-  std::sort(errors.begin(), errors.end());
-  const std::size_t n = errors.size();
-  const double median = n % 2 ? errors[n / 2] : 0.5 * (errors[n / 2 - 1] + errors[n / 2]);
-  double sq = 0.0;
-  for (double v : errors) sq += v * v;
-  EXPECT_EQ(g.at("count").get<std::size_t>(), n);
-  EXPECT_NEAR(g.at("median_m").get<double>(), median, kRecomputeTolerance);
-  EXPECT_NEAR(g.at("rmse_m").get<double>(), std::sqrt(sq / static_cast<double>(n)), kRecomputeTolerance);
+  expect_figures(g, errors);
+  ASSERT_GT(near_errors.size(), 10u);
+  ASSERT_LT(near_errors.size(), errors.size());
+  expect_figures(g.at("near"), near_errors);
+  EXPECT_EQ(run.at("inputs").at("near_link_instants").get<std::size_t>(), near_instants);
+  EXPECT_EQ(g.at("near").at("covered_link_instants").get<std::size_t>(), near_covered);
+  EXPECT_NEAR(g.at("near").at("coverage").get<double>(),
+              static_cast<double>(near_covered) / static_cast<double>(near_instants), kRecomputeTolerance);
 }
 
 }  // namespace

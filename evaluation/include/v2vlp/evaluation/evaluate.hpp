@@ -20,6 +20,9 @@
 //    centre and laterally within active_zone_lanes lane widths (|y_left| <= 1.5 * 3.5 m =
 //    5.25 m by default: the ego's lane and the adjacent ones, to their outer edges). Decided
 //    from the truth, so the estimate cannot move a pose in or out of the zone.
+//  - near (issue 6's targets: links within 10 m): true neighbour centre within near_range_m of
+//    the ego centre, any direction; decided from the truth like the active zone, with the same
+//    statistics and its own coverage over the near link instants.
 //  - ambiguous share: outputs with status "ambiguous" over all outputs of the method.
 //  - crlb_m: median of the bound's position standard deviation; error_over_crlb: median of
 //    error / bound; candidate_correct_share: share of candidate_correct = 1; nees_mean: mean
@@ -56,6 +59,7 @@ struct Options {
   double lane_width_m = 3.5;          // a motorway / urban arterial lane
   double active_zone_lanes = 1.5;     // lateral half-width of the active zone in lane widths
   double active_zone_range_m = 30.0;  // seed 001-style zone: the neighbours that matter
+  double near_range_m = 10.0;         // issue 6's targets: links within 10 m
   double range_bin_m = 5.0;
   // gnss_diff outputs at most one pose per pair this often: 10 Hz, about the other methods'
   // update rate (the beacon rate is 20 Hz, the photodiode samples 100 Hz).
@@ -104,6 +108,7 @@ struct MatchedPose {
   double error_m = 0.0;                                // valid when has_position
   double true_range_m = 0.0;
   bool in_active_zone = false;
+  bool near = false;  // true range <= near_range_m
   std::optional<double> crlb_m;
   std::optional<bool> candidate_correct;
   std::optional<double> nees;
@@ -129,6 +134,7 @@ struct MethodResult {
   std::size_t unmatched = 0;         // rows without truth at their time
   SubsetStats all;
   SubsetStats active_zone;  // subset decided from the truth; unmatched rows are outside it
+  SubsetStats near;         // the same for true range <= near_range_m
   std::vector<RangeBin> by_range;
 };
 
@@ -144,7 +150,7 @@ struct RunResult {
   std::size_t gnss_diff_instants = 0, gnss_diff_without_fix = 0, gnss_diff_without_heading = 0;
   std::size_t unmatched_outside_span = 0, unmatched_in_gap = 0, unmatched_unknown_station = 0,
               unmatched_self = 0;  // neighbour == ego: not a relative pose
-  std::optional<std::size_t> link_instants, active_zone_link_instants;
+  std::optional<std::size_t> link_instants, active_zone_link_instants, near_link_instants;
   std::size_t link_instants_without_truth = 0;
   std::vector<MethodResult> methods;  // known methods in their usual order, then others by name
   std::vector<MatchedPose> matched;
