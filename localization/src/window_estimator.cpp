@@ -420,7 +420,7 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     *why_empty = "window problem without neighbour configuration or motion";
     return p;
   }
-  int unknown = 0, saturated = 0, bad = 0;
+  int unknown = 0, saturated = 0, bad = 0, invalid_emitter = 0;
   // Readings of one instant share both vehicles' poses, and readings of one (LED, detector)
   // pair share the channel constants: compute each once.
   struct PairConstants {
@@ -454,8 +454,17 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     }
     auto pc = std::find_if(pairs.begin(), pairs.end(), [&](const PairConstants& c) { return c.led == o.led_id && c.det == o.detector_id; });
     if (pc == pairs.end()) {
-      const Channel ch(led->emitter, det->mounted.detector);
-      pairs.push_back({o.led_id, o.detector_id, ch.k(), ch.lambertian_order(), ch.noise_w(), ch.fov_rad(), std::cos(ch.fov_rad())});
+      // The emitter comes from the neighbour's beacons: data, not configuration. One that forms
+      // no channel with this detector (non-finite or vanishing constants) leaves its readings out.
+      std::optional<Channel> ch;
+      try {
+        ch.emplace(led->emitter, det->mounted.detector);
+      } catch (const std::invalid_argument&) {
+        ++invalid_emitter;
+        continue;
+      }
+      pairs.push_back({o.led_id, o.detector_id, ch->k(), ch->lambertian_order(), ch->noise_w(), ch->fov_rad(),
+                       std::cos(ch->fov_rad())});
       pc = pairs.end() - 1;
     }
     if (!(o.time_s == pose_time)) {
@@ -501,7 +510,8 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
   build_prior(problem, &p);
   if (p.rows.empty())
     *why_empty = "no usable readings (" + std::to_string(unknown) + " unknown ids, " + std::to_string(saturated) +
-                 " saturated, " + std::to_string(bad) + " non-finite)";
+                 " saturated, " + std::to_string(bad) + " non-finite, " + std::to_string(invalid_emitter) +
+                 " of an emitter that forms no channel)";
   return p;
 }
 

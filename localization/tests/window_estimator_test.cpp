@@ -484,6 +484,25 @@ TEST(WindowDegenerate, OneReadingIsDegenerate) {
   EXPECT_EQ(r.status, WindowEstimator::Status::degenerate) << r.message;
 }
 
+// Found by fuzzing: a neighbour's beacon that describes an LED the channel model refuses (here a
+// power that underflows) is bad data, not configuration: its readings are left out, no throw.
+TEST(WindowDegenerate, AnEmitterThatFormsNoChannelLeavesItsReadingsOutInsteadOfThrowing) {
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, false);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.ego_motion = Motion{{0, 0}, 0.0, 10.0, 0.0};
+  s.neighbour_motion = Motion{{12.0, 0.5}, 0.0, 10.0, 0.0};
+  auto obs = s.observations();
+  ASSERT_FALSE(obs.empty());
+  for (auto& e : s.neighbour.emitters) e.emitter.power_w = 1e-320;
+  Fit fit(s, std::move(obs), 0.0, deg_to_rad(0.5));
+  const WindowEstimator est(s.ego, testing::default_noise_night());
+  WindowEstimator::Result r;
+  ASSERT_NO_THROW(r = est.estimate(fit.problem));
+  EXPECT_EQ(r.status, WindowEstimator::Status::no_observations);
+  EXPECT_NE(r.message.find("forms no channel"), std::string::npos) << r.message;
+}
+
 TEST(WindowDegenerate, UnknownLedsAndSaturatedReadingsLeaveNoObservations) {
   Scene s;
   s.ego = testing::car_with_front_receiver(1, false);
