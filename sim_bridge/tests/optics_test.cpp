@@ -211,10 +211,11 @@ TEST(Optics, DeliversOnlyLinksAboveTheDecodingSnr) {
   bool was_visible = true;
   for (double gap = 5.0; gap <= 45.0; gap += 0.25) {
     const std::vector<PlacedVehicle> scene{place(leader, 4.5 + gap, 3.0, 0.0), place(follower, 0.0, 0.0, 0.0)};
-    const VisibleLink* geometric = find(clean.visible_links(scene), 2, 0, 1, 0);
+    const std::vector<VisibleLink> all = clean.visible_links(scene), decodable = noisy.visible_links(scene);
+    const VisibleLink* geometric = find(all, 2, 0, 1, 0);
     if (!geometric) continue;
     const double snr = geometric->power_w / noisy.reading_sigma_w(geometric->power_w, area);
-    const bool visible = find(noisy.visible_links(scene), 2, 0, 1, 0) != nullptr;
+    const bool visible = find(decodable, 2, 0, 1, 0) != nullptr;
     EXPECT_EQ(visible, snr >= cfg.min_reading_snr) << "gap " << gap << " m, snr " << snr;
     if (visible != was_visible) ++crossings;
     was_visible = visible;
