@@ -8,6 +8,7 @@ add_library(v2vlp_participants
   src/replay_log.cpp
   src/wire.cpp
   src/topics.cpp
+  src/rx_station_filter.cpp
   src/profiles.cpp
   src/publishers.cpp
   src/subscribers.cpp

@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <stdexcept>
 
+#include "v2vlp/participants/rx_station_filter.hpp"
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp/participants/wire.hpp"
 
@@ -103,8 +104,9 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
       // Unique per service: two services on one participant each need their own filter.
       const std::string name = std::string(kPhotodiodeTopic) + "/rx" + std::to_string(station_id_) + "#" +
                                std::to_string(filter_counter.fetch_add(1));
-      filtered_ = participant.create_contentfilteredtopic(name, &topics_->photodiode(), "rx_station_id = %0",
-                                                          {std::to_string(station_id_)});
+      // Topics::attach registered the filter class on this participant.
+      filtered_ = participant.create_contentfilteredtopic(name, &topics_->photodiode(), kRxStationFilterExpression,
+                                                          {std::to_string(station_id_)}, kRxStationFilterClass);
       if (!filtered_) throw std::runtime_error("create content filtered topic " + name);
       sample_topic = filtered_;
     }

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "v2vlp/participants/rx_station_filter.hpp"
 #include "v2vlp_typesPubSubTypes.h"
 #include "v2vlp_typesTypeObject.h"
 
@@ -57,8 +58,8 @@ std::shared_ptr<Topics> Topics::attach(dds::DomainParticipant& participant) {
 }
 
 Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) {
-  // The local TypeObjects serve the content filter (DDS-SQL needs them). They are not advertised
-  // in discovery: Fast DDS 2.9 would then touch its TypeObjectFactory on discovery threads, which
+  // The local TypeObjects would serve Fast DDS's DDS-SQL content filter (v2vlp's own filter,
+  // rx_station_filter.hpp, does not need them). They are not advertised in discovery: Fast DDS 2.9 would then touch its TypeObjectFactory on discovery threads, which
   // races with the rest of the process (see idl/strip_type_registration.cmake).
   register_types();
   std::pair<const char*, dds::TypeSupport> wanted[4] = {
@@ -91,6 +92,12 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
         e.created_topic = true;
       }
     }
+    // The receiver filter of the photodiode topic: readers (LocalizationService) use it, and
+    // writers on this participant evaluate it before sending.
+    if (!participant_.lookup_content_filter_factory(kRxStationFilterClass)) {
+      register_rx_station_filter(participant_);
+      registered_filter_ = true;
+    }
   } catch (...) {
     release();
     throw;
@@ -98,6 +105,8 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
 }
 
 void Topics::release() noexcept {
+  if (registered_filter_) participant_.unregister_content_filter_factory(kRxStationFilterClass);
+  registered_filter_ = false;
   for (int i = 3; i >= 0; --i) {
     Entry& e = topics_[i];
     if (e.created_topic && e.topic) participant_.delete_topic(e.topic);

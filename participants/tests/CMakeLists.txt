@@ -7,6 +7,7 @@ add_executable(v2vlp_participants_tests
   replay_log_test.cpp
   wire_test.cpp
   service_test.cpp
+  rx_station_filter_test.cpp
 )
 target_link_libraries(v2vlp_participants_tests PRIVATE v2vlp::participants GTest::gtest_main v2vlp::warnings)
 target_compile_definitions(v2vlp_participants_tests PRIVATE

@@ -50,7 +50,8 @@ struct LocalizationServiceOptions {
   std::string photodiode_reader_profile = profile::photodiode_reader;
   std::string relative_pose_writer_profile = profile::relative_pose_writer;
   // Subscribe to this vehicle's photodiode samples only, through a content filter
-  // ("rx_station_id = <ego>"), so that other vehicles' samples need not reach this reader.
+  // ("rx_station_id = <ego>", rx_station_filter.hpp), so that other vehicles' samples need not
+  // reach this reader.
   bool filter_by_receiver = true;
   LogSink log = stderr_log_sink();
 };

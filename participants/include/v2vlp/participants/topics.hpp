@@ -51,6 +51,7 @@ class Topics {
   };
   eprosima::fastdds::dds::DomainParticipant& participant_;
   Entry topics_[4];
+  bool registered_filter_ = false;  // the rx station filter class (rx_station_filter.hpp)
 };
 
 }  // namespace v2vlp::participants
