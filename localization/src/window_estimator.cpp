@@ -27,7 +27,8 @@ const char* to_string(WindowEstimator::Status status) {
 // One reading with everything the model needs that does not depend on the unknown state.
 struct WindowEstimator::Prepared {
   static constexpr int kMaxNuisance = 3;  // heading polynomial of degree <= 3: c_1..c_3 per vehicle
-  static constexpr int kMaxDim = 3 + 2 * kMaxNuisance;
+  static constexpr int kMaxOdometryModes = 4;
+  static constexpr int kMaxDim = 3 + 2 * kMaxNuisance + 2 * kMaxOdometryModes;
   struct Row {
     Eigen::Vector2d led_in_nb_ref;  // LED position in the neighbour's reference-time body frame
     double led_yaw_in_nb_ref;       // LED boresight yaw in that frame
@@ -40,16 +41,24 @@ struct WindowEstimator::Prepared {
     Eigen::Vector2d pd_dir;             // unit boresight of the photodiode, ego body frame
     double k, m, n, fov, cos_fov;
     double z, sigma;
+    double sigma_reading;  // the receiver noise alone; sigma adds the odometry remainder to it
     // Sensitivity to the nuisance states (heading coefficients c_1.. of each vehicle): of the ego
     // centre and yaw at t_k, and of the LED position and boresight in the neighbour's frame.
     Eigen::Matrix<double, 2, kMaxNuisance> ego_pos_jac;
     Eigen::Matrix<double, 1, kMaxNuisance> ego_yaw_jac;
     Eigen::Matrix<double, 2, kMaxNuisance> led_pos_jac;
     Eigen::Matrix<double, 1, kMaxNuisance> led_yaw_jac;
+    // The odometry walk at t_k: sum over modes j of odometry_basis[j] * (state pair j), in the
+    // ego's reference axes; odometry_remainder is the variance per axis the modes leave [m^2].
+    Eigen::Matrix<double, 1, kMaxOdometryModes> odometry_basis;
+    double odometry_remainder;
   };
   std::vector<Row> rows;
   int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
-  int dim() const { return 3 + ne + nn; }
+  int no = 0;          // odometry modes (two states each)
+  bool odometry_remainder = false;  // some row's noise takes a remainder of the walk
+  int odometry_offset() const { return 3 + ne + nn; }
+  int dim() const { return 3 + ne + nn + 2 * no; }
   bool has_prior = false;  // a prior on the relative heading
   double prior_mean = 0.0;
   double prior_sigma = std::numeric_limits<double>::infinity();  // heading marginal, all parts
@@ -96,8 +105,10 @@ double head_dot(const A& a, const B& b, int offset, int n) {
 struct StateTrig {
   StateVec x;
   Eigen::Matrix2d r_psi;
-  int ne, nn;
-  StateTrig(const StateVec& s, int n_ego, int n_nb) : x(s), r_psi(rot(s[2])), ne(n_ego), nn(n_nb) {}
+  int ne = 0, nn = 0, no = 0;
+  explicit StateTrig(const StateVec& s) : x(s), r_psi(rot(s[2])) {}  // the pose alone
+  StateTrig(const StateVec& s, const WindowEstimator::Prepared& p)
+      : x(s), r_psi(rot(s[2])), ne(p.ne), nn(p.nn), no(p.no) {}
 };
 
 // Predicted reading of one row at a state, and optionally its gradient. Angles are handled as
@@ -117,7 +128,9 @@ double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st,
     led_dir_nb = small_rot(head_dot(r.led_yaw_jac, st.x, o, st.nn)) * led_dir_nb;
   }
   const Eigen::Vector2d led_rot = st.r_psi * led_pos;
-  const Eigen::Vector2d u = st.x.head<2>() + led_rot - ego_pos;  // ego centre at t_k -> LED, reference axes
+  Eigen::Vector2d u = st.x.head<2>() + led_rot - ego_pos;  // ego centre at t_k -> LED, reference axes
+  const int oo = 3 + st.ne + st.nn;
+  for (int j = 0; j < st.no; ++j) u += r.odometry_basis[j] * st.x.segment<2>(oo + 2 * j);
   const Eigen::Vector2d v = r_eps * u - r.pd_mount;               // PD -> LED at t_k
   const Eigen::Vector2d led_dir = r_eps * (st.r_psi * led_dir_nb);
   const double d2 = v.squaredNorm();
@@ -148,6 +161,8 @@ double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st,
     const Eigen::Matrix2d r_both = r_eps * st.r_psi;
     for (int j = 0; j < st.nn; ++j)
       (*grad)[3 + st.ne + j] = dq_dv * (r_both * r.led_pos_jac.col(j)) + dq_dled_yaw * r.led_yaw_jac[j];
+    // Odometry modes: shift u like the position does.
+    for (int j = 0; j < st.no; ++j) grad->segment<2>(oo + 2 * j) = grad->head<2>() * r.odometry_basis[j];
   }
   return q + r.n;
 }
@@ -186,7 +201,7 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
   int operator()(const InputType& xd, ValueType& f) const {
     const StateVec x = xd;
-    const StateTrig st(x, 0, 0);
+    const StateTrig st(x);
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
@@ -199,7 +214,7 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
   int df(const InputType& xd, JacobianType& j) const {
     const StateVec x = xd;
-    const StateTrig st(x, 0, 0);
+    const StateTrig st(x);
     GradRow g;
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
@@ -215,7 +230,7 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
 // Robust cost (sum of 2 rho over the readings, plus the prior's squares) at a full state.
 double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber) {
-  const StateTrig st(x, p.ne, p.nn);
+  const StateTrig st(x, p);
   double c = 0.0;
   for (const auto& r : p.rows) {
     double out, s;
@@ -237,7 +252,7 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
   for (int step = 0; step < kSteps; ++step) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-    const StateTrig st(x, p.ne, p.nn);
+    const StateTrig st(x, p);
     GradRow g;
     for (const auto& r : p.rows) {
       double out, s;
@@ -285,7 +300,7 @@ Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& 
   Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
   double c = 0.0;
   GradRow g;
-  const StateTrig st(x, p.ne, p.nn);
+  const StateTrig st(x, p);
   for (const auto& r : p.rows) {
     const double res = (predict_row(r, st, &g) - r.z) / r.sigma;
     c += res * res;
@@ -330,7 +345,7 @@ std::optional<Eigen::MatrixXd> invert_information(const Eigen::MatrixXd& h) {
 // fits' errors (both vehicles' coefficients, white compass noise) and of the relative bias:
 // heading - mean = e_ego,0 - e_nb,0 - e_bias, and each nuisance state = -e_c,j. Its covariance
 // is that map applied to the fits' covariances; the square-root information whitens it.
-void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
+void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
   p->has_prior = std::isfinite(problem.heading_prior_sigma) && problem.heading_prior_sigma > 0.0 &&
                  std::isfinite(problem.heading_prior_mean);
   p->prior_offset = p->has_prior ? 2 : 3;
@@ -377,6 +392,33 @@ void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
   }
 }
 
+// The full prior: the compasses' (above), then the odometry modes, independent of them with unit
+// variance each (their basis carries the walk's scale).
+void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
+  build_compass_prior(problem, p);
+  if (p->no == 0) return;
+  const int c = p->prior_rows(), k = 2 * p->no;
+  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(c + k, c + k);
+  info.topLeftCorner(c, c) = p->prior_sqrt_info;
+  info.bottomRightCorner(k, k).setIdentity();
+  p->prior_sqrt_info = std::move(info);
+}
+
+// What the odometry modes leave of the walk, as extra noise of each reading at state x: its
+// position variance times the squared gradient of the reading with respect to the position.
+// Treating it as independent per reading is an approximation (it is correlated in time, and
+// small: 5 % of the walk's variance with four modes); it keeps the chi-square honest.
+void add_odometry_remainder(WindowEstimator::Prepared* p, const StateVec& x) {
+  if (!p->odometry_remainder) return;
+  const StateTrig st(x, *p);
+  GradRow g;
+  for (auto& r : p->rows) {
+    if (!(r.odometry_remainder > 0.0)) continue;
+    predict_row(r, st, &g);
+    r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + r.odometry_remainder * g.head<2>().squaredNorm());
+  }
+}
+
 StateVec state_vector(const RelativeState& s, int dim) {
   StateVec x = StateVec::Zero(dim);
   x[0] = s.position.x();
@@ -399,6 +441,9 @@ WindowEstimator::WindowEstimator(const VehicleConfig& ego, const ShotThermalPara
   if (!(options.min_range_m >= 0.0)) throw std::invalid_argument("WindowEstimator::Options::min_range_m must be >= 0");
   if (options.default_start_bearings < 1) throw std::invalid_argument("WindowEstimator::Options::default_start_bearings must be >= 1");
   if (options.refined_starts < 1) throw std::invalid_argument("WindowEstimator::Options::refined_starts must be >= 1");
+  if (options.odometry_modes < 0 || options.odometry_modes > Prepared::kMaxOdometryModes)
+    throw std::invalid_argument("WindowEstimator::Options::odometry_modes must be in [0, " +
+                                std::to_string(Prepared::kMaxOdometryModes) + "]");
   if (ego.detectors.empty()) throw std::invalid_argument("WindowEstimator: the ego vehicle has no detectors");
   for (const auto& d : ego.detectors) {
     d.detector.validate();
@@ -437,6 +482,8 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     p.nn = std::min(Prepared::kMaxNuisance, problem.neighbour_motion->heading_terms() - 1);
   }
   p.rows.reserve(problem.observations.size());
+  std::vector<double> row_times;
+  row_times.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
     const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
@@ -490,7 +537,9 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     r.fov = pc->fov;
     r.cos_fov = pc->cos_fov;
     r.z = o.rss_w;
-    r.sigma = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
+    r.sigma = r.sigma_reading = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
+    r.odometry_basis.setZero();
+    r.odometry_remainder = 0.0;
     r.ego_pos_jac.setZero();
     r.ego_yaw_jac.setZero();
     r.led_pos_jac.setZero();
@@ -506,6 +555,29 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
       r.led_yaw_jac[j] = nb_jac(2, j);
     }
     p.rows.push_back(r);
+    row_times.push_back(o.time_s);
+  }
+  // The odometry walk, zero at t_ref and growing backwards over the window's span T: mode j is
+  // sqrt(lambda_j) phi_j(s) with phi_j = sqrt(2/T) sin(w_j s / T), lambda_j = rate T^2 / w_j^2,
+  // w_j = (j + 1/2) pi (the Karhunen-Loeve expansion of a Wiener process on [0, T]).
+  const double rate = problem.odometry_variance_rate;
+  double span = 0.0;
+  for (double t : row_times) span = std::max(span, problem.reference_time_s - t);
+  if (std::isfinite(rate) && rate > 0.0 && span > 0.0) {
+    p.no = options_.odometry_modes;
+    const double scale = std::sqrt(2.0 * rate * span);
+    for (std::size_t i = 0; i < p.rows.size(); ++i) {
+      auto& r = p.rows[i];
+      const double s_k = std::clamp(problem.reference_time_s - row_times[i], 0.0, span);
+      double modelled = 0.0;
+      for (int j = 0; j < p.no; ++j) {
+        const double w = (j + 0.5) * kPi;
+        r.odometry_basis[j] = scale / w * std::sin(w * s_k / span);
+        modelled += r.odometry_basis[j] * r.odometry_basis[j];
+      }
+      r.odometry_remainder = std::max(0.0, rate * s_k - modelled);
+      if (r.odometry_remainder > 0.0) p.odometry_remainder = true;
+    }
   }
   build_prior(problem, &p);
   if (p.rows.empty())
@@ -560,7 +632,7 @@ double WindowEstimator::predict(const WindowProblem& problem, const RssObservati
   std::string why;
   const Prepared p = prepare(one, &why);
   if (p.rows.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return predict_row(p.rows.front(), StateTrig(state_vector(state, p.dim()), p.ne, p.nn), nullptr);
+  return predict_row(p.rows.front(), StateTrig(state_vector(state, p.dim()), p), nullptr);
 }
 
 Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const RelativeState& truth) const {
@@ -568,8 +640,9 @@ Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const Relati
   Prepared p = prepare(problem, &why);
   const StateVec x = state_vector(truth, p.dim());
   // The bound uses the noise at the true reading, not at the (noisy) measured one.
-  const StateTrig st(x, p.ne, p.nn);
+  const StateTrig st(x, p);
   for (auto& r : p.rows) r.z = predict_row(r, st, nullptr);
+  add_odometry_remainder(&p, x);
   const auto inv = invert_information(information(p, x, nullptr));
   return inv ? Eigen::Matrix3d(inv->topLeftCorner<3, 3>())
              : Eigen::Matrix3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()).asDiagonal());
@@ -613,6 +686,10 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     bool converged;
   };
   std::vector<Minimum> minima;
+  // The readings' noise with the odometry remainder at a minimum (a copy: it depends on the state).
+  Prepared work;
+  if (prep.odometry_remainder) work = prep;
+  const Prepared& final_prep = prep.odometry_remainder ? work : prep;
   constexpr double kNoLoss = std::numeric_limits<double>::infinity();  // robust_cost without Huber: chi-square
   for (const auto& s : starts) {
     PoseFunctor f(prep, options_.huber_threshold);
@@ -629,11 +706,15 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     StateVec x = StateVec::Zero(dim);
     x.head<3>() = pose;
     if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
+    if (prep.odometry_remainder) {
+      add_odometry_remainder(&work, x);
+      x = refine_with_nuisance(work, x, options_.huber_threshold, &res.evaluations);
+    }
     x[2] = wrap_pi(x[2]);
     if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
     const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
                            status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
-    const double chi2 = robust_cost(prep, x, kNoLoss);
+    const double chi2 = robust_cost(final_prep, x, kNoLoss);
     // Merge starts that reached the same minimum.
     const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) {
       return (m.x.head<2>() - x.head<2>()).norm() < 1e-3 && std::abs(wrap_pi(m.x[2] - x[2])) < 1e-4;
@@ -661,7 +742,8 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
   Eigen::MatrixXd h_light;
-  const Eigen::MatrixXd h = information(prep, best.x, nullptr, &h_light);
+  add_odometry_remainder(&work, best.x);
+  const Eigen::MatrixXd h = information(final_prep, best.x, nullptr, &h_light);
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
     // the heading prior left out; every other state (position, nuisance) marginalised.

@@ -357,6 +357,107 @@ INSTANTIATE_TEST_SUITE_P(
                       CompassCase{"MultifaceBothTurning", true, 0.3, 0.25}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// Odometry noise: each vehicle's displacement per beacon carries white noise (issue 6's
+// default: speed sigma 0.02 m/s, 1 mm per axis per 50 ms beacon), so the odometry's relative
+// position at an earlier instant is off by a random walk, 6 mm rms after 1 s for the pair. A
+// receiver precise to a millimetre sees that walk: a multi-face receiver 3 m behind a car in a
+// queue. With the walk's modes as nuisance states the fit explains the readings (chi-square per
+// degree of freedom ~1); with the displacements taken as exact its chi-square is several times
+// its degrees of freedom (the demo's poor_fit rejections in queues). At 8 m the walk is below
+// the light's precision and the reported covariance, the bound and the spread agree as in
+// WindowCompassNoise.
+struct OdometryCase {
+  const char* name;
+  bool multiface;
+  double ego_yaw_rate, nb_yaw_rate;  // [rad/s]
+  double gap_m;                      // nose to tail
+  double ego_speed_mps;              // the neighbour drives 1 m/s slower
+  // Empirical over reported position variance allowed. 1.25: as WindowCompassNoise (400 draws
+  // estimate a variance to 7 %). In the queue the light resolves the walk at every instant, and
+  // what the four modes leave of it (5 % of its variance, correlated over ~10 instants, added to
+  // the readings as if independent) is worth more than its share: the spread is 2.7x the report
+  // there. A known limit of the modal model (exact would be one state pair per beacon); 4 keeps
+  // it from growing unnoticed.
+  double max_spread_over_reported;
+  bool walk_visible;  // the exact-odometry fit must then fail the chi-square
+};
+
+class WindowOdometryNoise : public ::testing::TestWithParam<OdometryCase> {};
+
+TEST_P(WindowOdometryNoise, FitExplainsTheReadingsAndReportsItsSpread) {
+  const OdometryCase c = GetParam();
+  Rng rng(321);
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, c.multiface);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.ego_motion = Motion{{0, 0}, 0.3, c.ego_speed_mps, c.ego_yaw_rate};
+  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
+  Motion nb{{0, 0}, 0.0, std::max(0.0, c.ego_speed_mps - 1.0), c.nb_yaw_rate};
+  nb.yaw0 = e_ref.yaw + deg_to_rad(3) - c.nb_yaw_rate * s.t_ref;
+  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + c.gap_m, 0.8)) - nb.at(s.t_ref).position;
+  s.neighbour_motion = nb;
+  const RelativeState truth = s.truth();
+  const auto noise = testing::default_noise_night();
+  const WindowEstimator est(s.ego, noise);
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  const double per_beacon = odometry.odometry_sigma_m(s.beacon_period);
+  const double rate = 2.0 * per_beacon * per_beacon / s.beacon_period;  // both vehicles' walks add
+  const double prior_sigma = deg_to_rad(0.3);
+  std::normal_distribution<double> prior_noise(0.0, prior_sigma);
+
+  Fit truth_fit(s, s.observations(), truth.heading, prior_sigma);
+  truth_fit.problem.odometry_variance_rate = rate;
+  const Eigen::Matrix2d bound = est.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>();
+
+  constexpr int kDraws = 400, kExactDraws = 50;
+  std::vector<Eigen::Vector2d> errors;
+  Eigen::Matrix2d reported = Eigen::Matrix2d::Zero();
+  double chi2_per_dof = 0.0, exact_chi2_per_dof = 0.0;
+  for (int i = 0; i < kDraws; ++i) {
+    Fit fit(s, s.beacons(s.ego_motion, nullptr, &rng, &odometry), s.beacons(s.neighbour_motion, nullptr, &rng, &odometry),
+            s.observations(&noise, &rng), truth.heading + prior_noise(rng), prior_sigma);
+    fit.problem.odometry_variance_rate = rate;
+    // Started at the truth: this test is about the model of the noise (WindowNoiseless finds
+    // the basin from the default fan).
+    const auto r = est.estimate(fit.problem, {truth});
+    ASSERT_EQ(r.status, WindowEstimator::Status::ok) << r.message;
+    EXPECT_EQ(r.nuisance_states, 2 * est.options().odometry_modes);
+    errors.push_back(r.state.position - truth.position);
+    reported += r.covariance.topLeftCorner<2, 2>() / kDraws;
+    chi2_per_dof += r.chi2 / r.degrees_of_freedom / kDraws;
+    if (i < kExactDraws) {
+      WindowProblem exact = fit.problem;
+      exact.odometry_variance_rate = 0.0;
+      const auto re = est.estimate(exact, {truth});
+      exact_chi2_per_dof += re.chi2 / re.degrees_of_freedom / kExactDraws;
+    }
+  }
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& e : errors) mean += e / kDraws;
+  Eigen::Matrix2d emp = Eigen::Matrix2d::Zero();
+  for (const auto& e : errors) emp += (e - mean) * (e - mean).transpose() / (kDraws - 1);
+  std::printf("%s: bound trace %.4g m^2, reported %.4g, empirical %.4g, bias %.3g m, chi2/dof %.3f (exact odometry %.3f)\n",
+              c.name, bound.trace(), reported.trace(), emp.trace(), mean.norm(), chi2_per_dof, exact_chi2_per_dof);
+  // The report is the bound's formula at the estimate (WindowNoisy's 10 %).
+  EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
+  EXPECT_LT(emp.trace() / reported.trace(), c.max_spread_over_reported);
+  EXPECT_GT(emp.trace() / reported.trace(), 0.75);  // and not pessimistic beyond the 400 draws' spread
+  EXPECT_LT(mean.norm(), 4.0 * std::sqrt(emp.trace() / kDraws));  // no bias beyond 4 standard errors
+  // With correct weights chi-square / dof is 1 +- sqrt(2 / dof) per window (dof ~ 100-600) and its
+  // mean over 400 windows far closer; 0.15 allows the remainder's approximation (0.92 in the queue).
+  EXPECT_NEAR(chi2_per_dof, 1.0, 0.15);
+  // The defect: taken as exact, the walk makes the fit fail max_chi2_per_dof-like tests in the queue.
+  if (c.walk_visible) EXPECT_GT(exact_chi2_per_dof, 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, WindowOdometryNoise,
+    ::testing::Values(OdometryCase{"SinglePhotodiodeFollowing", false, 0.0, 0.0, 8.0, 12.0, 1.25, false},
+                      OdometryCase{"MultifaceFollowing", true, 0.0, 0.0, 8.0, 12.0, 1.25, false},
+                      OdometryCase{"MultifaceBothTurning", true, 0.3, 0.25, 8.0, 12.0, 1.25, false},
+                      OdometryCase{"MultifaceQueueCreeping", true, 0.0, 0.0, 3.0, 1.0, 4.0, true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 TEST(WindowSnapshot, LightClusterLocalizesFromOneInstantAndItsCovarianceIsSeed002sJacobianCovariance) {
   Scene s;
   s.ego = testing::car_with_front_receiver(1, false);

@@ -81,7 +81,9 @@ struct Scene {
     const Pose2 e = ego_motion.at(t_ref), n = neighbour_motion.at(t_ref);
     return {e.to_body(n.position), wrap_pi(n.yaw - e.yaw)};
   }
-  std::vector<BeaconSample> beacons(const Motion& m, const CompassNoise* compass = nullptr, Rng* rng = nullptr) const {
+  // Noisy beacons with a compass and/or odometry noise model (either may be null; rng then must not be).
+  std::vector<BeaconSample> beacons(const Motion& m, const CompassNoise* compass = nullptr, Rng* rng = nullptr,
+                                    const OdometryNoise* odometry = nullptr) const {
     std::vector<BeaconSample> out;
     std::optional<Pose2> prev;
     const int n = static_cast<int>(std::lround(window_s / beacon_period));
@@ -91,7 +93,10 @@ struct Scene {
       BeaconSample b;
       b.time_s = t;
       b.yaw = compass ? compass->measure(p.yaw, *rng) : p.yaw;
-      if (prev) b.displacement = prev->to_body(p.position);
+      if (prev) {
+        b.displacement = prev->to_body(p.position);
+        if (odometry) b.displacement = odometry->measure(b.displacement, beacon_period, *rng);
+      }
       prev = p;
       out.push_back(b);
     }

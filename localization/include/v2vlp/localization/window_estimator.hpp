@@ -14,6 +14,13 @@
 // covariance as their prior (jointly with the heading prior, to which c_0 contributes): the
 // light may correct them, and the reported covariance includes what they leave unknown.
 //
+// The odometry's noise: each vehicle integrates noisy displacements, so the relative position
+// the odometry gives at an earlier instant is off by a random walk that is zero at the reference
+// time and grows backwards. With its variance rate given, the walk's leading Karhunen-Loeve modes
+// (Brownian motion on [0, T]: sin((k - 1/2) pi s / T)) are nuisance states with unit priors; what
+// the modes leave is added to each reading's noise at the fitted pose. Without it, a precise
+// receiver sees a fit whose chi-square is many times its degrees of freedom.
+//
 // The same estimator on one instant is the snapshot mode: a light cluster (seed 002: several
 // LEDs at different mounts/boresights) or a multi-face receiver (seed 004: several differently
 // oriented photodiodes) determines the position without any rotation.
@@ -64,6 +71,10 @@ struct WindowProblem {
   // White noise of one compass reading of either vehicle [rad]. 0: the trajectories' heading
   // changes are taken as exact (no nuisance states).
   double compass_white_sigma = 0.0;
+  // Variance rate of the random walk of the odometry's relative position, per axis [m^2/s]: each
+  // vehicle's displacement variance per beacon over its beacon period, the two vehicles added.
+  // 0: the displacements are taken as exact (no odometry states).
+  double odometry_variance_rate = 0.0;
 };
 
 class WindowEstimator {
@@ -86,6 +97,10 @@ class WindowEstimator {
     int refined_starts = 8;
     // Readings with a predicted or measured value at or above this are saturated: dropped.
     double saturation_w = 1e300;
+    // Karhunen-Loeve modes of the odometry walk carried as nuisance states (two each: x and y),
+    // 0..4. The first k modes hold 81, 90, 93, 95 % of the walk's variance; the rest is added to
+    // the readings' noise.
+    int odometry_modes = 4;
   };
 
   enum class Status {
@@ -112,7 +127,7 @@ class WindowEstimator {
     // Standard deviation of the prior on the relative heading as used (bias and both compasses'
     // smoothed white noise) [rad]; infinite without a prior.
     double heading_prior_sigma = std::numeric_limits<double>::infinity();
-    int nuisance_states = 0;  // heading polynomial coefficients fitted beside x, y, heading
+    int nuisance_states = 0;  // heading polynomial coefficients and odometry modes fitted beside x, y, heading
     std::string message;
   };
 
