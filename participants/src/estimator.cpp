@@ -20,6 +20,25 @@ RelativePoseEstimate centre_to_centre(const Eigen::Vector2d& led_minus_pd_world,
   return e;
 }
 
+EstimatorStats& EstimatorStats::operator+=(const EstimatorStats& o) {
+  samples += o.samples;
+  unpaired += o.unpaired;
+  moved += o.moved;
+  solved += o.solved;
+  degenerate += o.degenerate;
+  no_solution += o.no_solution;
+  invalid += o.invalid;
+  fits += o.fits;
+  ambiguous += o.ambiguous;
+  not_converged += o.not_converged;
+  no_observations += o.no_observations;
+  too_few_readings += o.too_few_readings;
+  poor_fit += o.poor_fit;
+  uncertain += o.uncertain;
+  stale += o.stale;
+  return *this;
+}
+
 TwoSampleEstimator::TwoSampleEstimator(TwoSampleEstimatorOptions options) : options_(options) {
   auto positive = [](double v, const char* field) {
     if (!(std::isfinite(v) && v > 0.0))

@@ -202,24 +202,26 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   // After a gap the odometry chain restarts (the displacement spans lost beacons); the bracket
   // across the gap stays, so that samples inside it are rejected as "gap", not "stale".
   if (st.beacons.empty() || b.time_s - st.beacons.back().time_s > options_.max_beacon_gap_s) {
-    st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), next_segment_++});
+    st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), next_segment_++, 0.0});
   } else {
     BeaconRecord& prev = st.beacons.back();
     if (b.displacement_available()) {
       // The interval before the previous beacon had no odometry: a new chain starts at it, since
       // this displacement is relative to it.
-      if (prev.segment == 0) prev = {prev.time_s, prev.yaw, Eigen::Vector2d::Zero(), next_segment_++};
+      if (prev.segment == 0) prev = {prev.time_s, prev.yaw, Eigen::Vector2d::Zero(), next_segment_++, 0.0};
       const Pose2 prev_pose{prev.odometry, prev.yaw};
       const Eigen::Vector2d odometry = prev_pose.to_world(b.displacement_m);
-      if (odometry.allFinite()) {
-        st.beacons.push_back({b.time_s, yaw, odometry, prev.segment});
+      const double variance = prev.variance + b.displacement_std_m * b.displacement_std_m;
+      if (odometry.allFinite() && std::isfinite(variance)) {
+        st.beacons.push_back({b.time_s, yaw, odometry, prev.segment, variance});
       } else {
-        // A displacement so large that the integrated position overflows: no odometry across it.
+        // A displacement (or its uncertainty) so large that the integrated position overflows:
+        // no odometry across it.
         reject(RejectReason::non_finite, b.station_id, what + ": its displacement overflows the odometry");
-        st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0});
+        st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0, 0.0});
       }
     } else {
-      st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0});
+      st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0, 0.0});
     }
   }
   while (st.beacons.size() > 2 && st.beacons[1].time_s < b.time_s - options_.history_s) st.beacons.pop_front();
@@ -321,7 +323,7 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
   std::size_t k = 0;
   while (beacons[k].time_s < t) ++k;
   if (beacons[k].time_s == t) {
-    out = {beacons[k].yaw, beacons[k].odometry, beacons[k].segment};
+    out = {beacons[k].yaw, beacons[k].odometry, beacons[k].segment, beacons[k].variance};
     return Lookup::ok;
   }
   const BeaconRecord& a = beacons[k - 1];
@@ -333,9 +335,11 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
   if (b.segment != 0 && a.segment == b.segment) {
     out.odometry = a.odometry + f * (b.odometry - a.odometry);
     out.segment = b.segment;
+    out.variance = a.variance + f * (b.variance - a.variance);
   } else {
     out.odometry = Eigen::Vector2d::Zero();
     out.segment = 0;
+    out.variance = 0.0;
   }
   return Lookup::ok;
 }
@@ -395,6 +399,8 @@ FrameMatcher::Lookup FrameMatcher::try_match(const PhotodiodeData& s, MatchedSam
   m.rx_odometry = rxs.odometry;
   m.tx_segment = txs.segment;
   m.rx_segment = rxs.segment;
+  m.tx_odometry_variance = txs.variance;
+  m.rx_odometry_variance = rxs.variance;
   m.emitter = *emitter;
   m.detector = *ego_.find_detector(s.detector_id);
   return Lookup::ok;

@@ -99,7 +99,8 @@ std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& 
   ++stats_.samples;
   std::vector<RelativePoseEstimate> out;
   if (!(std::isfinite(s.time_s) && std::isfinite(s.rss_w) && std::isfinite(s.rx_yaw) && std::isfinite(s.tx_yaw) &&
-        s.rx_odometry.allFinite() && s.tx_odometry.allFinite())) {
+        s.rx_odometry.allFinite() && s.tx_odometry.allFinite() && s.rx_odometry_variance >= 0.0 &&
+        s.tx_odometry_variance >= 0.0 && std::isfinite(s.rx_odometry_variance + s.tx_odometry_variance))) {
     ++stats_.invalid;
     return out;
   }
@@ -130,7 +131,7 @@ std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& 
     // The previous instant is complete: estimate at it, then open the new one.
     if (!n.instants.empty()) update(s.tx_station_id, n, out);
     n.instants.push_back(Instant{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
-                                 s.tx_segment, {}});
+                                 s.tx_segment, s.rx_odometry_variance, s.tx_odometry_variance, {}});
     while (n.instants.front().time_s < s.time_s - options_.window_s - kTimeEpsilon ||
            n.instants.size() > static_cast<std::size_t>(options_.max_instants))
       n.instants.pop_front();
@@ -266,6 +267,13 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   // The estimator adds both compasses' white noise (through the smoothing polynomials, as
   // nuisance states); the prior's own sigma is the relative bias left after learning.
   problem.compass_white_sigma = white;
+  // The odometry walk's rate over the window: what both vehicles' beacons declared, per second.
+  const Instant& oldest = n.instants[first];
+  const double span = t_ref - oldest.time_s;
+  if (span > 0.0)
+    problem.odometry_variance_rate = std::max(0.0, (ref.rx_odometry_variance - oldest.rx_odometry_variance) +
+                                                       (ref.tx_odometry_variance - oldest.tx_odometry_variance)) /
+                                     span;
   problem.heading_prior_mean = n.bias.prior_mean(compass);
   problem.heading_prior_sigma = n.bias.sigma_rad();
   const double compass_white_variance =
@@ -339,23 +347,7 @@ std::vector<RelativePoseEstimate> CompositeEstimator::add(const MatchedSample& s
 
 EstimatorStats CompositeEstimator::stats() const {
   EstimatorStats sum;
-  for (const auto& e : estimators_) {
-    const EstimatorStats s = e->stats();
-    sum.unpaired += s.unpaired;
-    sum.moved += s.moved;
-    sum.solved += s.solved;
-    sum.degenerate += s.degenerate;
-    sum.no_solution += s.no_solution;
-    sum.invalid += s.invalid;
-    sum.fits += s.fits;
-    sum.ambiguous += s.ambiguous;
-    sum.not_converged += s.not_converged;
-    sum.no_observations += s.no_observations;
-    sum.too_few_readings += s.too_few_readings;
-    sum.poor_fit += s.poor_fit;
-    sum.uncertain += s.uncertain;
-    sum.stale += s.stale;
-  }
+  for (const auto& e : estimators_) sum += e->stats();
   sum.samples = samples_;
   return sum;
 }

@@ -188,6 +188,29 @@ TEST(FrameMatcher, IntegratesDisplacementsInTheBodyFrameOfThePreviousBeacon) {
   EXPECT_NE(m1[0].tx_segment, 0u);
 }
 
+TEST(FrameMatcher, AccumulatesTheDeclaredOdometryVarianceAlongTheChain) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 0.0, 0.0, {0.0, 0.0}, -1.0));
+  f.matcher.add_beacon(beacon(kEgo, 0.1, 0.0, {1.0, 0.0}, 0.002));
+  f.matcher.add_beacon(beacon(kEgo, 0.2, 0.0, {1.0, 0.0}, 0.002));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 0.0, {0.0, 0.0}, -1.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 0.0, {1.0, 0.0}, 0.001));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 0.0, {1.0, 0.0}, 0.003));
+  const auto m0 = f.matcher.add_sample(sample(0.0));
+  const auto m1 = f.matcher.add_sample(sample(0.15));
+  const auto m2 = f.matcher.add_sample(sample(0.2));
+  ASSERT_EQ(m0.size(), 1u);
+  ASSERT_EQ(m1.size(), 1u);
+  ASSERT_EQ(m2.size(), 1u);
+  // Sums of a few squares of millimetres: rounding only.
+  constexpr double kVarianceTolerance = 1e-18;
+  EXPECT_NEAR(m0[0].tx_odometry_variance, 0.0, kVarianceTolerance);  // the chain starts here
+  EXPECT_NEAR(m1[0].tx_odometry_variance, 1e-6 + 0.5 * 9e-6, kVarianceTolerance);  // half-way through the second
+  EXPECT_NEAR(m2[0].tx_odometry_variance, 1e-6 + 9e-6, kVarianceTolerance);
+  EXPECT_NEAR(m1[0].rx_odometry_variance, 4e-6 + 0.5 * 4e-6, kVarianceTolerance);
+  EXPECT_NEAR(m2[0].rx_odometry_variance, 8e-6, kVarianceTolerance);
+}
+
 TEST(FrameMatcher, ABeaconWithoutDisplacementBreaksTheOdometryChain) {
   Fixture f;
   for (double t : {0.0, 0.1, 0.2}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));

@@ -45,7 +45,8 @@ struct Vehicle {
 // receiver noise), through a FrameMatcher into `estimator`, in time order.
 Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double duration_s, PoseEstimator& estimator,
         Rng* rng = nullptr, const ShotThermalParams* noise = nullptr, double compass_white = 0.0,
-        double compass_bias_sigma = 0.0, double beacon_period_s = 0.05) {
+        double compass_bias_sigma = 0.0, double beacon_period_s = 0.05, const OdometryNoise* odometry = nullptr,
+        double declared_disp_std_m = 0.0) {
   struct Timed {
     double t;
     bool beacon;
@@ -60,11 +61,11 @@ Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double du
     s.beacon_period = beacon_period_s;
     std::optional<CompassNoise> compass;
     if (rng && (compass_white > 0.0 || compass_bias_sigma > 0.0)) compass.emplace(compass_bias_sigma, compass_white, *rng);
-    const auto bs = s.beacons(v.motion, compass ? &*compass : nullptr, rng);
+    const auto bs = s.beacons(v.motion, compass ? &*compass : nullptr, rng, odometry);
     for (std::size_t k = 0; k < bs.size(); ++k)
       events.push_back({bs[k].time_s, true,
                         make_beacon(v.config, bs[k].time_s, yaw_to_heading_deg(bs[k].yaw), bs[k].displacement,
-                                    k == 0 ? -1.0 : 0.0),
+                                    k == 0 ? -1.0 : declared_disp_std_m),
                         {}});
   };
   add_beacons(ego);
@@ -217,6 +218,58 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
     EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
     EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
   }
+}
+
+// A queue: a multi-face receiver 3 m behind a car, both creeping at 1 m/s, every beacon's
+// displacement off by the odometry noise (1 mm per axis per beacon). The receiver resolves
+// the odometry's random walk; when the beacons declare their displacement noise the window models
+// it and publishes; when they declare it as exact, many fits fail the chi-square (poor_fit): the
+// near-queue gap of the urban demo before the walk was modelled.
+TEST(WindowPoseEstimator, AQueueWithNoisyOdometryIsPublishedWhenTheBeaconsDeclareTheirDisplacementNoise) {
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  const double declared = odometry.odometry_sigma_m(0.05);
+  std::map<bool, EstimatorStats> stats;
+  std::map<bool, std::vector<double>> errors;
+  for (const bool declare : {true, false}) {
+    Rng rng(5);
+    for (int scene = 0; scene < 10; ++scene) {
+      Vehicle ego, leader;
+      ego.config = v2vlp::testing::car_with_front_receiver(1, true);
+      leader.config = v2vlp::testing::car_with_tail_lights(2);
+      ego.motion = Motion{{0, 0}, 0.4 * scene, 1.0, 0.0};
+      leader.motion = Motion{Pose2{Eigen::Vector2d::Zero(), 0.4 * scene}.to_world(Eigen::Vector2d(7.5, 0.3 * (scene % 3 - 1))),
+                             0.4 * scene, 1.0, 0.0};
+      WindowPoseEstimatorOptions o;
+      o.snapshot = false;
+      WindowPoseEstimator est(ego.config, o);
+      const Stream r = run(ego, {leader}, 3.05, est, &rng, &noise, 0.0, 0.0, 0.05, &odometry, declare ? declared : 0.0);
+      stats[declare] += r.stats;
+      for (const auto& p : only(r.poses, "window"))
+        errors[declare].push_back((p.position_body - truth(ego, leader, p.time_s).position).norm());
+    }
+  }
+  const EstimatorStats& d = stats[true];
+  const EstimatorStats& x = stats[false];
+  ASSERT_GT(d.fits, 200u);
+  // Declared: the chi-square test passes as it should for ~all windows (4 per degree of freedom
+  // is far outside 1 +- sqrt(2/dof) for a correct model): 5 % leaves room for the first windows.
+  EXPECT_LE(d.poor_fit, d.fits / 20) << d.poor_fit << " of " << d.fits;
+  EXPECT_GE(d.solved, d.fits * 9 / 10) << d.solved << " of " << d.fits;
+  // Undeclared: the walk is several sigmas of the light over the window; a quarter of the fits
+  // fail here (the walks that wander farthest), 1 in 8 is the floor asserted.
+  EXPECT_GE(x.poor_fit, x.fits / 8) << x.poor_fit << " of " << x.fits;
+  // The published poses: millimetres (the bound is ~0.5 mm; the modal model of the walk leaves
+  // the spread ~1.6x the bound, WindowOdometryNoise); 5 mm at the 95th percentile is 10 bounds.
+  std::vector<double>& e = errors[true];
+  ASSERT_FALSE(e.empty());
+  std::sort(e.begin(), e.end());
+  const double p95 = e[e.size() * 95 / 100];
+  std::printf("declared: %llu of %llu fits published, %llu poor; undeclared: %llu poor of %llu; p95 error %.3g m\n",
+              static_cast<unsigned long long>(d.solved), static_cast<unsigned long long>(d.fits),
+              static_cast<unsigned long long>(d.poor_fit), static_cast<unsigned long long>(x.poor_fit),
+              static_cast<unsigned long long>(x.fits), p95);
+  EXPECT_LT(p95, 0.005);
 }
 
 TEST(WindowPoseEstimator, TwoTailLightsSeenByAMultiFaceReceiverGiveSnapshotPosesFromOneInstant) {

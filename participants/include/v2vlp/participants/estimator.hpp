@@ -54,6 +54,9 @@ struct EstimatorStats {
   std::uint64_t poor_fit = 0;          // chi-square per degree of freedom above the limit
   std::uint64_t uncertain = 0;         // position sigma above the limit: no fix worth publishing
   std::uint64_t stale = 0;             // older than the newest instant of its neighbour
+
+  // Adds every counter of another estimator's (samples too).
+  EstimatorStats& operator+=(const EstimatorStats& o);
 };
 
 class PoseEstimator {

@@ -66,6 +66,10 @@ struct MatchedSample {
   // compares only when their segments match; segment 0 means "no odometry at this time".
   Eigen::Vector2d tx_odometry = Eigen::Vector2d::Zero(), rx_odometry = Eigen::Vector2d::Zero();
   std::uint64_t tx_segment = 0, rx_segment = 0;
+  // Variance per axis the odometry has accumulated since its segment began [m^2]: the sum of the
+  // beacons' displacement_std_m squared (interpolated like the position). The difference between
+  // two samples of one segment is the variance of the odometry between them.
+  double tx_odometry_variance = 0.0, rx_odometry_variance = 0.0;
   MountedEmitter emitter;    // from the neighbour's latest beacon
   MountedDetector detector;  // from the ego configuration
 };
@@ -162,6 +166,7 @@ class FrameMatcher {
     double yaw;
     Eigen::Vector2d odometry;
     std::uint64_t segment;  // 0: odometry unknown from here back to the previous beacon
+    double variance;        // accumulated along the segment [m^2 per axis]
   };
   struct Station {
     std::deque<BeaconRecord> beacons;
@@ -171,6 +176,7 @@ class FrameMatcher {
     double yaw;
     Eigen::Vector2d odometry;
     std::uint64_t segment;
+    double variance;
   };
   enum class Lookup { ok, pending, rejected };
 

@@ -23,7 +23,9 @@
 // max_position_sigma_m; every other outcome is counted.
 //
 // Each vehicle's headings in the window are smoothed by a polynomial (LocalTrajectory) whose
-// coefficients, uncertain by the compass white noise, the estimator carries as nuisance states.
+// coefficients, uncertain by the compass white noise, the estimator carries as nuisance states;
+// so are the leading modes of the odometry's random walk, whose rate comes from the variance the
+// beacons declare (displacement_std_m) over the window.
 
 #include <cstdint>
 #include <deque>
@@ -134,6 +136,7 @@ class WindowPoseEstimator final : public PoseEstimator {
     double rx_yaw, tx_yaw;
     Eigen::Vector2d rx_odometry, tx_odometry;
     std::uint64_t rx_segment, tx_segment;
+    double rx_odometry_variance, tx_odometry_variance;
     std::vector<RssObservation> readings;
   };
   struct Previous {
