@@ -241,15 +241,18 @@ double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double
   return c;
 }
 
-// Gauss-Newton on the full state (pose and nuisance) from the pose fit, on the normal equations
-// of the robust residuals, halving a step that does not lower the cost. Two steps reach the
-// minimum to far below the noise: the nuisance states are nearly linear and start at their
-// prior mean.
+// Levenberg-Marquardt on the full state (pose and nuisance) from a pose fit or a start, on the
+// normal equations of the robust residuals. Damped, because one photodiode behind a car in a
+// queue leaves a long curved valley (lateral offset against relative heading, bent by the
+// heading polynomials' states): undamped Gauss-Newton steps overshoot along it, and halving
+// them stalls short of the minimum.
 StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, double huber, int* evaluations) {
-  constexpr int kSteps = 3;
+  constexpr int kMaxIterations = 30;
+  constexpr double kMinDamping = 1e-9, kMaxDamping = 1e9;
   double cost = robust_cost(p, x, huber);
+  double damping = 1e-6;  // relative to the diagonal of the normal equations
   const int n = p.dim();
-  for (int step = 0; step < kSteps; ++step) {
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
     Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
     const StateTrig st(x, p);
@@ -268,25 +271,35 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
       b.tail(k) += p.prior_sqrt_info.transpose() * prior_residuals(p, x);
     }
     ++*evaluations;
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(h);
-    if (ldlt.info() != Eigen::Success) break;
-    const Eigen::VectorXd delta = -ldlt.solve(b);
-    if (!delta.allFinite()) break;
-    // A step below 1 um and 1 urad changes nothing a reading can tell: converged.
-    if (delta.lpNorm<Eigen::Infinity>() < 1e-6) break;
-    bool lowered = false;
-    for (double f = 1.0; f > 1e-3; f *= 0.5) {
-      StateVec trial = x + f * delta;
-      const double c = robust_cost(p, trial, huber);
-      ++*evaluations;
-      if (c <= cost) {
-        lowered = c < cost;
-        x = trial;
-        cost = c;
+    bool stepped = false, converged = false;
+    while (damping <= kMaxDamping) {
+      Eigen::MatrixXd a = h;
+      a.diagonal() += damping * h.diagonal();
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+      const Eigen::VectorXd delta = -ldlt.solve(b);
+      if (ldlt.info() != Eigen::Success || !delta.allFinite()) {
+        damping *= 10.0;
+        continue;
+      }
+      // A step below 1 um and 1 urad changes nothing a reading can tell.
+      if (delta.lpNorm<Eigen::Infinity>() < 1e-6) {
+        converged = true;
         break;
       }
+      const StateVec trial = x + delta;
+      const double c = robust_cost(p, trial, huber);
+      ++*evaluations;
+      if (c < cost) {
+        converged = cost - c <= 1e-12 * cost;  // nothing left to gain
+        x = trial;
+        cost = c;
+        damping = std::max(kMinDamping, damping / 10.0);
+        stepped = true;
+        break;
+      }
+      damping *= 10.0;
     }
-    if (!lowered) break;
+    if (converged || !stepped) break;
   }
   return x;
 }
@@ -650,7 +663,7 @@ Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const Relati
 
 WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts_in) const {
   Result res;
-  const Prepared prep = prepare(problem, &res.message);
+  Prepared prep = prepare(problem, &res.message);  // not const: the odometry remainder updates its noise
   if (prep.rows.empty()) {
     res.status = Status::no_observations;
     return res;
@@ -661,6 +674,7 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
   res.observations_used = static_cast<int>(prep.rows.size());
   res.degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
   std::vector<RelativeState> starts = starts_in;
+  const bool given_starts = !starts_in.empty();
   if (starts.empty()) {
     // Screen the fan by its chi-square and refine only the most promising starts: a start in a
     // basin already fits better than one where half the readings are predicted dark.
@@ -686,11 +700,19 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     bool converged;
   };
   std::vector<Minimum> minima;
-  // The readings' noise with the odometry remainder at a minimum (a copy: it depends on the state).
-  Prepared work;
-  if (prep.odometry_remainder) work = prep;
-  const Prepared& final_prep = prep.odometry_remainder ? work : prep;
   constexpr double kNoLoss = std::numeric_limits<double>::infinity();  // robust_cost without Huber: chi-square
+  // Two states closer than this reached the same minimum.
+  const auto same_minimum = [](const StateVec& a, const StateVec& b) {
+    return (a.head<2>() - b.head<2>()).norm() < 1e-3 && std::abs(wrap_pi(a[2] - b[2])) < 1e-4;
+  };
+  // The pose by LM from every start (the nuisance states at zero); starts that reach the same
+  // pose are merged before the costlier fit of the nuisance states.
+  struct PoseMinimum {
+    StateVec x;
+    double cost;
+    bool converged;
+  };
+  std::vector<PoseMinimum> poses;
   for (const auto& s : starts) {
     PoseFunctor f(prep, options_.huber_threshold);
     Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
@@ -705,22 +727,29 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     if (!pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) continue;
     StateVec x = StateVec::Zero(dim);
     x.head<3>() = pose;
-    if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
-    if (prep.odometry_remainder) {
-      add_odometry_remainder(&work, x);
-      x = refine_with_nuisance(work, x, options_.huber_threshold, &res.evaluations);
-    }
-    x[2] = wrap_pi(x[2]);
-    if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
     const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
                            status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
-    const double chi2 = robust_cost(final_prep, x, kNoLoss);
-    // Merge starts that reached the same minimum.
-    const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) {
-      return (m.x.head<2>() - x.head<2>()).norm() < 1e-3 && std::abs(wrap_pi(m.x[2] - x[2])) < 1e-4;
-    });
-    if (same == minima.end()) minima.push_back({x, chi2, converged});
-    else if (chi2 < same->chi2) *same = {x, chi2, converged || same->converged};
+    const double cost = lm.fnorm();
+    const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
+    if (same == poses.end()) poses.push_back({x, cost, converged});
+    else if (cost < same->cost) *same = {x, cost, converged || same->converged};
+    // A given start (a tracker's carried estimate) is also refined as it is: the pose-only fit
+    // takes the noisy heading polynomials as exact and can drag the pose along the valley of
+    // lateral offset against heading into the basin of another full-state minimum (2 % of the
+    // draws of WindowCompassNoise's queue without this).
+    if (given_starts && dim > 3) poses.push_back({state_vector(s, dim), cost, true});
+  }
+  // From here the readings' noise includes the odometry remainder at the minimum at hand.
+  for (const auto& pm : poses) {
+    StateVec x = pm.x;
+    add_odometry_remainder(&prep, x);
+    if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
+    x[2] = wrap_pi(x[2]);
+    if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
+    const double chi2 = robust_cost(prep, x, kNoLoss);
+    const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) { return same_minimum(m.x, x); });
+    if (same == minima.end()) minima.push_back({x, chi2, pm.converged});
+    else if (chi2 < same->chi2) *same = {x, chi2, pm.converged || same->converged};
   }
   if (minima.empty()) {
     res.status = Status::not_converged;
@@ -742,8 +771,8 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
   Eigen::MatrixXd h_light;
-  add_odometry_remainder(&work, best.x);
-  const Eigen::MatrixXd h = information(final_prep, best.x, nullptr, &h_light);
+  add_odometry_remainder(&prep, best.x);
+  const Eigen::MatrixXd h = information(prep, best.x, nullptr, &h_light);
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
     // the heading prior left out; every other state (position, nuisance) marginalised.

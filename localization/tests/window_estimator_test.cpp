@@ -280,6 +280,11 @@ struct CompassCase {
   const char* name;
   bool multiface;
   double ego_yaw_rate, nb_yaw_rate;  // [rad/s]
+  double gap_m = 8.0;                // nose to tail
+  double ego_speed_mps = 12.0, nb_speed_mps = 11.0;
+  // Moving, the headings taken as exact understate the spread (the defect the model fixes); in a
+  // standing queue the heading changes are small and that fit is not optimistic, only poorer.
+  bool exact_understates = true;
 };
 
 class WindowCompassNoise : public ::testing::TestWithParam<CompassCase> {};
@@ -290,11 +295,11 @@ TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
   Scene s;
   s.ego = testing::car_with_front_receiver(1, c.multiface);
   s.neighbour = testing::car_with_tail_lights(2);
-  s.ego_motion = Motion{{0, 0}, 0.3, 12.0, c.ego_yaw_rate};
+  s.ego_motion = Motion{{0, 0}, 0.3, c.ego_speed_mps, c.ego_yaw_rate};
   const Pose2 e_ref = s.ego_motion.at(s.t_ref);
-  Motion nb{{0, 0}, 0.0, 11.0, c.nb_yaw_rate};
+  Motion nb{{0, 0}, 0.0, c.nb_speed_mps, c.nb_yaw_rate};
   nb.yaw0 = e_ref.yaw + deg_to_rad(3) - c.nb_yaw_rate * s.t_ref;
-  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + 8.0, 0.8)) - nb.at(s.t_ref).position;
+  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + c.gap_m, 0.8)) - nb.at(s.t_ref).position;
   s.neighbour_motion = nb;
   const RelativeState truth = s.truth();
   const auto noise = testing::default_noise_night();
@@ -310,6 +315,7 @@ TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
   constexpr int kDraws = 400;
   std::vector<Eigen::Vector2d> errors;
   Eigen::Matrix2d reported = Eigen::Matrix2d::Zero(), reported_exact = Eigen::Matrix2d::Zero();
+  double chi2_per_dof = 0.0;
   for (int i = 0; i < kDraws; ++i) {
     Fit fit(s, s.beacons(s.ego_motion, &compass, &rng), s.beacons(s.neighbour_motion, &compass, &rng),
             s.observations(&noise, &rng), 0.0, bias_sigma);
@@ -323,6 +329,7 @@ TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
     const auto r = est.estimate(fit.problem, {truth});
     ASSERT_EQ(r.status, WindowEstimator::Status::ok) << r.message;
     EXPECT_EQ(r.nuisance_states, 4);
+    chi2_per_dof += r.chi2 / r.degrees_of_freedom / kDraws;
     errors.push_back(r.state.position - truth.position);
     reported += r.covariance.topLeftCorner<2, 2>() / kDraws;
     if (i < 50) {  // the same window with the headings taken as exact
@@ -337,16 +344,21 @@ TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
   for (const auto& e : errors) mean += e / kDraws;
   Eigen::Matrix2d emp = Eigen::Matrix2d::Zero();
   for (const auto& e : errors) emp += (e - mean) * (e - mean).transpose() / (kDraws - 1);
-  std::printf("%s: bound trace %.4g m^2, reported %.4g, headings-exact %.4g, empirical %.4g, bias %.3g m\n", c.name,
-              bound.trace(), reported.trace(), reported_exact.trace(), emp.trace(), mean.norm());
+  std::printf("%s: bound trace %.4g m^2, reported %.4g, headings-exact %.4g, empirical %.4g, bias %.3g m, chi2/dof %.3f\n",
+              c.name, bound.trace(), reported.trace(), reported_exact.trace(), emp.trace(), mean.norm(), chi2_per_dof);
   // As in WindowNoisy: 400 draws estimate a variance to 7 % (1 sigma); 25 % is 3.5 of those. The
   // linearised nuisance model is exact for the polynomial (it is linear in the coefficients) up to
   // the second-order terms of the integrated positions, far below that.
   EXPECT_NEAR(emp.trace() / bound.trace(), 1.0, 0.25);
   EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
   EXPECT_LT(mean.norm(), 4.0 * std::sqrt(bound.trace() / kDraws));
+  // With correct weights chi-square / dof is 1 +- sqrt(2 / dof) per window (dof ~ 100-600) and
+  // its mean over 400 windows far closer: 0.05 is a model that does not explain the readings.
+  EXPECT_NEAR(chi2_per_dof, 1.0, 0.05);
   // The defect this guards against: ignoring the white noise understates the spread by >= 1.5x.
-  EXPECT_GT(emp.trace() / reported_exact.trace(), 1.5);
+  if (c.exact_understates) {
+    EXPECT_GT(emp.trace() / reported_exact.trace(), 1.5);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -354,7 +366,10 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(CompassCase{"SinglePhotodiodeStraight", false, 0.0, 0.0},
                       CompassCase{"SinglePhotodiodeBothTurning", false, 0.15, -0.1},
                       CompassCase{"MultifaceStraight", true, 0.0, 0.0},
-                      CompassCase{"MultifaceBothTurning", true, 0.3, 0.25}),
+                      CompassCase{"MultifaceBothTurning", true, 0.3, 0.25},
+                      // Behind a standing car at 2.5 m: the pose-only fit's valley (test of the
+                      // refinement from a given start).
+                      CompassCase{"SinglePhotodiodeQueue", false, 0.0, 0.0, 2.5, 0.0, 0.0, false}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Odometry noise: each vehicle's displacement per beacon carries white noise (issue 6's
@@ -447,7 +462,9 @@ TEST_P(WindowOdometryNoise, FitExplainsTheReadingsAndReportsItsSpread) {
   // mean over 400 windows far closer; 0.15 allows the remainder's approximation (0.92 in the queue).
   EXPECT_NEAR(chi2_per_dof, 1.0, 0.15);
   // The defect: taken as exact, the walk makes the fit fail max_chi2_per_dof-like tests in the queue.
-  if (c.walk_visible) EXPECT_GT(exact_chi2_per_dof, 2.0);
+  if (c.walk_visible) {
+    EXPECT_GT(exact_chi2_per_dof, 2.0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
