@@ -25,6 +25,7 @@ bool RelativeHeadingBias::update(double t, double c, double prior_sigma_used, do
   // The window's estimate combined the light (information i_light about psi) with the prior
   // (mean c - mean_, information i_prior); undo the prior to get the light-only psi.
   const double i_prior = 1.0 / (prior_sigma_used * prior_sigma_used);
+  if (i_light < kMinLightToPriorInformation * i_prior) return false;
   const double prior_mean_used = wrap_pi(c - mean_);
   const double psi_light = psi_hat + (i_prior / i_light) * angle_diff(prior_mean_used, psi_hat);
   // beta observed = c - psi_light, with variance 1 / i_light + the white noise left in c: after

@@ -25,6 +25,23 @@ TEST(RelativeHeadingBias, WindowsWithoutHeadingInformationOrOverlappingAreIgnore
   EXPECT_FALSE(b.update(std::nan(""), 0.02, 0.01, 0.01, 1e6));
 }
 
+// A queue: the light knows the heading 50x less than the prior (i_light 200 / rad^2 against a
+// 0.7 deg prior, 6700 / rad^2) and the window's estimate sits 0.1 deg off the prior mean, as a
+// fit pulled by the prior does. Undoing the prior would turn that into a 5 deg observation of
+// the bias; such a window must teach nothing, while one of a turn (i_light = i_prior) does.
+TEST(RelativeHeadingBias, AWindowWhoseLightKnowsTheHeadingFarLessThanItsPriorTeachesNothing) {
+  const double prior = deg_to_rad(0.7);
+  const double i_prior = 1.0 / (prior * prior);
+  RelativeHeadingBias b(prior, 1.0);
+  EXPECT_FALSE(b.update(1.0, 0.0, prior, deg_to_rad(0.1), i_prior / 50.0));
+  EXPECT_EQ(b.bias_rad(), 0.0);
+  EXPECT_EQ(b.sigma_rad(), prior);
+  EXPECT_FALSE(b.update(2.0, 0.0, prior, deg_to_rad(0.1),
+                        0.99 * RelativeHeadingBias::kMinLightToPriorInformation * i_prior));
+  EXPECT_TRUE(b.update(3.0, 0.0, prior, deg_to_rad(0.1), i_prior));
+  EXPECT_LT(b.sigma_rad(), prior);
+}
+
 // Ten windows in which the ego turns in place by about +-10 degrees in front of a parked
 // neighbour (the seed's experiments): the light measures the relative heading, and the
 // compasses' common bias is learned; the last window's fix improves accordingly.

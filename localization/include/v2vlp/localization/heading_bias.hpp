@@ -10,11 +10,20 @@
 //
 // Overlapping windows share readings; feeding each of them would count the same light many
 // times. update() therefore accepts at most one window per `min_interval_s` of reference time.
+//
+// A window whose light knows the heading much less than its prior does (a straight road, a
+// queue) is not used either: undoing the prior there multiplies every error of the estimate
+// and of its information by i_prior / i_light, and such errors are not random: a fit pulled by
+// a biased prior hands that bias back, and the learner locks onto it ever more confidently
+// (seen in queues of the urban demo: a learned bias 2.3 deg off at a sigma of 0.5 deg).
 
 namespace v2vlp {
 
 class RelativeHeadingBias {
  public:
+  // Undoing the prior then amplifies the estimate's errors at most 4x.
+  static constexpr double kMinLightToPriorInformation = 0.25;
+
   // prior_sigma_rad: the spread of beta before any light (sqrt(2) x one compass's bias sigma).
   // min_interval_s: the window length, so that accepted windows do not overlap.
   // Throws std::invalid_argument unless both are finite and > 0.
@@ -27,7 +36,8 @@ class RelativeHeadingBias {
   // prior sigma `prior_sigma_used`), the window's estimate psi_hat and the light-only heading
   // information; compass_white_variance: the variance of c's white part (both compasses,
   // smoothed), which the observation of the bias carries beside the light's. Returns true when
-  // the observation was used.
+  // the observation was used: not for invalid input, a window overlapping the last one used,
+  // or i_light below kMinLightToPriorInformation x the prior's information.
   bool update(double reference_time_s, double compass_relative_heading, double prior_sigma_used, double psi_hat,
               double heading_information_from_light, double compass_white_variance = 0.0);
 
