@@ -432,6 +432,15 @@ void add_odometry_remainder(WindowEstimator::Prepared* p, const StateVec& x) {
   }
 }
 
+// Sum of ln(sigma^2 / sigma_reading^2) over the readings: with the noise depending on the state
+// (the odometry remainder), -2 ln(likelihood) is the chi-square plus this, up to a constant.
+double noise_log_determinant(const WindowEstimator::Prepared& p) {
+  if (!p.odometry_remainder) return 0.0;
+  double d = 0.0;
+  for (const auto& r : p.rows) d += 2.0 * std::log(r.sigma / r.sigma_reading);
+  return d;
+}
+
 StateVec state_vector(const RelativeState& s, int dim) {
   StateVec x = StateVec::Zero(dim);
   x[0] = s.position.x();
@@ -697,6 +706,7 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
   struct Minimum {
     StateVec x;
     double chi2;
+    double cost;  // -2 ln likelihood up to a constant: what ranks the minima
     bool converged;
   };
   std::vector<Minimum> minima;
@@ -746,10 +756,14 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
     x[2] = wrap_pi(x[2]);
     if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
+    // A nearer pose has larger gradients and so more remainder noise, which would lower its
+    // chi-square by itself: the minima are ranked by the likelihood, the noise's size included.
+    add_odometry_remainder(&prep, x);
     const double chi2 = robust_cost(prep, x, kNoLoss);
+    const double cost = chi2 + noise_log_determinant(prep);
     const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) { return same_minimum(m.x, x); });
-    if (same == minima.end()) minima.push_back({x, chi2, pm.converged});
-    else if (chi2 < same->chi2) *same = {x, chi2, pm.converged || same->converged};
+    if (same == minima.end()) minima.push_back({x, chi2, cost, pm.converged});
+    else if (cost < same->cost) *same = {x, chi2, cost, pm.converged || same->converged};
   }
   if (minima.empty()) {
     res.status = Status::not_converged;
@@ -758,15 +772,16 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
   }
   std::sort(minima.begin(), minima.end(), [](const Minimum& a, const Minimum& b) {
     if (a.converged != b.converged) return a.converged;
-    return a.chi2 < b.chi2;
+    return a.cost < b.cost;
   });
   const Minimum& best = minima.front();
   res.state.position = best.x.head<2>();
   res.state.heading = best.x[2];
   res.chi2 = best.chi2;
+  res.cost = best.cost;
   for (std::size_t i = 1; i < minima.size(); ++i) {
     const auto& m = minima[i];
-    if (m.converged && m.chi2 - best.chi2 < options_.ambiguity_delta_chi2 &&
+    if (m.converged && m.cost - best.cost < options_.ambiguity_delta_chi2 &&
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }

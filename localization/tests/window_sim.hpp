@@ -1,7 +1,9 @@
 #pragma once
 // Test scenes for the windowed estimator: two vehicles on constant-speed, constant-yaw-rate
 // paths, their beacons and every visible (LED, photodiode) reading, straight from the model.
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -14,11 +16,13 @@
 
 namespace v2vlp::testing {
 
-// Unicycle motion: exact circular arcs (straight when the yaw rate is 0).
+// Unicycle motion: exact circular arcs (straight when the yaw rate is 0), standing from stop_s on.
 struct Motion {
   Eigen::Vector2d p0 = Eigen::Vector2d::Zero();
   double yaw0 = 0.0, speed = 0.0, yaw_rate = 0.0;
+  double stop_s = std::numeric_limits<double>::infinity();
   Pose2 at(double t) const {
+    t = std::min(t, stop_s);
     Pose2 p;
     p.yaw = wrap_pi(yaw0 + yaw_rate * t);
     if (std::abs(yaw_rate) < 1e-12) {

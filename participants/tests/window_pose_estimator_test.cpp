@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 #include <stdexcept>
@@ -46,7 +47,7 @@ struct Vehicle {
 Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double duration_s, PoseEstimator& estimator,
         Rng* rng = nullptr, const ShotThermalParams* noise = nullptr, double compass_white = 0.0,
         double compass_bias_sigma = 0.0, double beacon_period_s = 0.05, const OdometryNoise* odometry = nullptr,
-        double declared_disp_std_m = 0.0) {
+        double declared_disp_std_m = 0.0, const std::function<double(double t, double rss)>& distort = {}) {
   struct Timed {
     double t;
     bool beacon;
@@ -80,7 +81,8 @@ Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double du
     s.window_s = duration_s;
     for (const auto& o : s.observations(noise, rng)) {
       if (o.time_s > n.visible_until_s || !(o.rss_w > 0.0)) continue;
-      events.push_back({o.time_s, false, {}, {ego.config.station_id, o.detector_id, n.config.station_id, o.led_id, o.time_s, o.rss_w}});
+      const double rss = distort ? distort(o.time_s, o.rss_w) : o.rss_w;
+      events.push_back({o.time_s, false, {}, {ego.config.station_id, o.detector_id, n.config.station_id, o.led_id, o.time_s, rss}});
     }
   }
   // Beacons before the samples of the same time, as a vehicle sends them.
@@ -270,6 +272,51 @@ TEST(WindowPoseEstimator, AQueueWithNoisyOdometryIsPublishedWhenTheBeaconsDeclar
               static_cast<unsigned long long>(d.poor_fit), static_cast<unsigned long long>(x.poor_fit),
               static_cast<unsigned long long>(x.fits), p95);
   EXPECT_LT(p95, 0.005);
+}
+
+// A queue seen by one photodiode: the ego approaches a standing car and stops 2.5 m behind it.
+// Standing, two tail lights give nearly the same readings at a 0.65 m gap (their Lambertian
+// lobes and the photodiode's cosine trade range against bearing), so the fit has two minima. A
+// passing reflection (the readings 30 % high for 0.3 s) makes the windows that hold it fail the
+// chi-square, and the fits after it start from scratch. The nearer mirror has larger gradients
+// and so takes more of the odometry remainder's noise, which lowers its chi-square by itself:
+// ranked by chi-square it won 111 of these 336 poses; ranked by the likelihood (the noise's size
+// counted), none.
+TEST(WindowPoseEstimator, AQueueKeepsItsTrueRangeAfterAGlitchDespiteTheNearerMirror) {
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  constexpr double kStop = 4.0, kGlitchFrom = 6.0, kGlitchTo = 6.3, kEnd = 10.05;
+  constexpr int kQueues = 12;
+  const auto glitch = [&](double t, double rss) { return t >= kGlitchFrom && t < kGlitchTo ? 1.3 * rss : rss; };
+  int wrong = 0, after = 0, glitch_rejected = 0;
+  Rng rng(31);
+  for (int q = 0; q < kQueues; ++q) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Vehicle ego, leader;
+    ego.config = v2vlp::testing::car_with_front_receiver(1, false);
+    leader.config = v2vlp::testing::car_with_tail_lights(2);
+    const double yaw = kPi * u(rng), lateral = 0.1 * u(rng);
+    leader.motion = Motion{{0, 0}, yaw, 0.0, 0.0};
+    // From 15 m centre to centre at 2 m/s for 4 s: standing 7 m behind (a 2.5 m gap).
+    ego.motion = Motion{Pose2{Eigen::Vector2d::Zero(), yaw}.to_world(Eigen::Vector2d(-15.0, lateral)), yaw, 2.0, 0.0, kStop};
+    WindowPoseEstimatorOptions o;
+    o.snapshot = false;
+    WindowPoseEstimator est(ego.config, o);
+    const Stream r = run(ego, {leader}, kEnd, est, &rng, &noise, deg_to_rad(0.5), deg_to_rad(0.5), 0.05, &odometry,
+                         odometry.odometry_sigma_m(0.05), glitch);
+    glitch_rejected += static_cast<int>(r.stats.poor_fit);
+    for (const auto& p : only(r.poses, "window")) {
+      if (p.time_s < kGlitchTo + 1.0) continue;  // windows clear of the glitch
+      ++after;
+      // The mirror is 1.85 m nearer; 0.5 m (the estimator's ambiguity separation) tells them apart.
+      if ((p.position_body - truth(ego, leader, p.time_s).position).norm() > 0.5) ++wrong;
+    }
+  }
+  std::printf("after the glitch: %d of %d poses at the mirror; %d windows refused as poor fits\n", wrong, after,
+              glitch_rejected);
+  ASSERT_GT(glitch_rejected, kQueues * 5) << "the glitch should break the warm start";
+  ASSERT_GT(after, kQueues * 20);
+  EXPECT_EQ(wrong, 0);
 }
 
 TEST(WindowPoseEstimator, TwoTailLightsSeenByAMultiFaceReceiverGiveSnapshotPosesFromOneInstant) {

@@ -84,7 +84,7 @@ class WindowEstimator {
     // one reading hit by a passing reflection or a clipped frame cannot drag the fit.
     double huber_threshold = 3.0;
     int max_function_evaluations = 200;
-    // Two local minima whose chi-square differs by less than this, and that lie farther apart
+    // Two local minima whose cost (-2 ln likelihood) differs by less than this, and that lie farther apart
     // than ambiguity_separation_m, make the output ambiguous (both are reported).
     double ambiguity_delta_chi2 = 4.0;
     double ambiguity_separation_m = 0.5;
@@ -116,6 +116,9 @@ class WindowEstimator {
     RelativeState state;
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());  // x, y, heading
     double chi2 = 0.0;              // sum of squared normalised residuals (without the robust loss)
+    // -2 ln(likelihood) up to a constant: chi2 plus the log of the noise the odometry remainder
+    // adds (which depends on the state). Minima are ranked, and called ambiguous, by it.
+    double cost = 0.0;
     int observations_used = 0;
     int degrees_of_freedom = 0;
     int evaluations = 0;
