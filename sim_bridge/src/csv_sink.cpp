@@ -53,7 +53,7 @@ CsvSink::CsvSink(const std::string& dir) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec) throw std::runtime_error("csv sink: cannot create directory '" + dir_ + "': " + ec.message());
-  open(beacons_, "beacons.csv", "time_s,station_id,heading_deg,disp_forward_m,disp_left_m");
+  open(beacons_, "beacons.csv", "time_s,station_id,heading_deg,disp_forward_m,disp_left_m,heading_std_deg,disp_std_m");
   open(photodiode_, "photodiode.csv", "time_s,rx_station_id,detector_id,tx_station_id,led_id,rss_w");
   open(truth_, "truth.csv", "time_s,station_id,east_m,north_m,heading_deg");
   open(gnss_, "gnss.csv", "time_s,station_id,east_m,north_m");
@@ -90,11 +90,13 @@ void CsvSink::on_vehicle_disappeared(const VehicleDisappeared& e) {
 }
 
 // Times to the microsecond (the bridge's ticks are multiples of 10 ms); values with 10
-// significant digits (beyond every noise model's resolution).
+// significant digits (beyond every noise model's resolution). The declared uncertainties go along,
+// so that a replay weights the odometry as the live run did; disp_std_m -1: no displacement.
 void CsvSink::on_beacon(const Beacon& b) {
   if (beacons_.f == nullptr) return;
-  std::fprintf(beacons_.f, "%.6f,%u,%.10g,%.10g,%.10g\n", b.time_s, b.station_id, b.heading_deg,
-               b.displacement_valid ? b.disp_forward_m : 0.0, b.displacement_valid ? b.disp_left_m : 0.0);
+  std::fprintf(beacons_.f, "%.6f,%u,%.10g,%.10g,%.10g,%.10g,%.10g\n", b.time_s, b.station_id, b.heading_deg,
+               b.displacement_valid ? b.disp_forward_m : 0.0, b.displacement_valid ? b.disp_left_m : 0.0,
+               b.heading_sigma_deg, b.displacement_valid ? b.disp_sigma_m : -1.0);
 }
 
 void CsvSink::on_photodiode_sample(const PhotodiodeSample& s) {

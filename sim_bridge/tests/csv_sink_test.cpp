@@ -47,7 +47,13 @@ TEST(CsvSink, WritesTheReplayFilesWithTheirExactHeaders) {
     b.displacement_valid = true;
     b.disp_forward_m = 1.25;
     b.disp_left_m = -0.01;
+    b.heading_sigma_deg = 0.71;
+    b.disp_sigma_m = 0.001;
     sink.on_beacon(b);
+    Beacon first_after_teleport = b;
+    first_after_teleport.time_s = 0.15;
+    first_after_teleport.displacement_valid = false;
+    sink.on_beacon(first_after_teleport);
     sink.on_photodiode_sample({0.11, 2, 0, 1, 1, 3.5e-8, 3.4e-8});
     GroundTruth g;
     g.time_s = 0.1;
@@ -59,7 +65,10 @@ TEST(CsvSink, WritesTheReplayFilesWithTheirExactHeaders) {
     sink.on_vehicle_disappeared({2.0, 1, "veh.0", DisappearReason::arrived});
     sink.finish();
   }
-  EXPECT_EQ(slurp(dir / "beacons.csv"), "time_s,station_id,heading_deg,disp_forward_m,disp_left_m\n0.100000,1,359.5,1.25,-0.01\n");
+  EXPECT_EQ(slurp(dir / "beacons.csv"),
+            "time_s,station_id,heading_deg,disp_forward_m,disp_left_m,heading_std_deg,disp_std_m\n"
+            "0.100000,1,359.5,1.25,-0.01,0.71,0.001\n"
+            "0.150000,1,359.5,0,0,0.71,-1\n");
   EXPECT_EQ(slurp(dir / "photodiode.csv"),
             "time_s,rx_station_id,detector_id,tx_station_id,led_id,rss_w\n0.110000,2,0,1,1,3.5e-08\n");
   EXPECT_EQ(slurp(dir / "truth.csv"), "time_s,station_id,east_m,north_m,heading_deg\n0.100000,1,10,-2,90\n");

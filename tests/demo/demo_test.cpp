@@ -265,7 +265,8 @@ TEST(BridgeCommand, ThroughLibtraciToASumoServerWritesTheReplayFiles) {
 
   const auto beacons = parse_table(slurp(out + "/beacons.csv"));
   EXPECT_EQ(beacons.header,
-            (std::vector<std::string>{"time_s", "station_id", "heading_deg", "disp_forward_m", "disp_left_m"}));
+            (std::vector<std::string>{"time_s", "station_id", "heading_deg", "disp_forward_m", "disp_left_m",
+                                      "heading_std_deg", "disp_std_m"}));
   EXPECT_FALSE(beacons.rows.empty());
   const auto samples = parse_table(slurp(out + "/photodiode.csv"));
   EXPECT_FALSE(samples.rows.empty()) << "platoons on the highway see each other's lights";
