@@ -42,8 +42,8 @@ int run_bridge(int argc, char** argv) {
       "Steps SUMO and plays every vehicle's compass, odometry, LEDs and photodiodes: publishes\n"
       "v2vlp/beacon, v2vlp/photodiode and v2vlp/ground_truth over DDS (times in the payload are\n"
       "simulation time) and/or writes the replay files of `v2vlp vehicle --replay DIR`\n"
-      "(beacons.csv, photodiode.csv, truth.csv, links.csv, stations.csv, fleet.json) into\n"
-      "--csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n\nOptions");
+      "(beacons.csv, photodiode.csv, truth.csv, links.csv, stations.csv, fleet.json, gnss.csv)\n"
+      "into --csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")
       ("scenario", po::value(&scenario), "SUMO scenario (.sumocfg), run in this process through libsumo")

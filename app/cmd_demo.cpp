@@ -77,9 +77,8 @@ struct RunSpec {
 };
 
 struct Settings {
-  // 15 s, not the scenarios' 60 s: the six runs of the default then take about four minutes on
-  // two cores (the localizers' window estimator dominates); --duration 60 runs them in full.
-  double duration_s = 15.0;
+  // The scenarios' full 60 s: the six runs take about six minutes on two cores.
+  double duration_s = 60.0;
   sb::Lighting lighting = sb::Lighting::night;
   long seed = 1;
 };
@@ -122,6 +121,9 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
     ++log_lines;
   };
   service_options.window.on_fit = [&diagnostics](const vp::WindowFitReport& r) { diagnostics.on_fit(r); };
+  // The receivers weight their readings with the background they see (by day 15x the night's).
+  if (settings.lighting == sb::Lighting::day)
+    service_options.window.receiver_noise.background_current_a = v2vlp::ShotThermalParams::day().background_current_a;
   v2vlp::app::LocalizerPerVehicle localizers(participant.get(), service_options);
   sb::CsvSink csv(staged.staging());
   v2vlp::app::LinksCsvSink links(staged.staged("links.csv"));
@@ -167,6 +169,13 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   if (log_lines) std::cerr << ", " << log_lines << " localizer messages in localizer.log";
   if (dds.rejected().total()) std::cerr << ", " << dds.rejected().total() << " refused by DDS";
   std::cerr << std::endl;
+  // Why fits published nothing: where a reader of the report sees coverage missing.
+  const vp::EstimatorStats& e = stats.estimator;
+  std::cerr << label << e.fits << " window/snapshot fits: " << e.solved << " poses (two-sample included, "
+            << e.ambiguous << " ambiguous); not published: " << e.poor_fit << " poor fit, " << e.uncertain
+            << " uncertain, " << e.degenerate << " degenerate, " << e.not_converged << " not converged, "
+            << e.no_observations << " no usable reading; not fitted: " << e.too_few_readings << " too few readings"
+            << std::endl;
   return out;
 }
 
@@ -251,10 +260,11 @@ int run_demo(int argc, char** argv) {
       "v2vlp/relative_pose, and a recorder writes the answers. Then the evaluation compares them\n"
       "with the ground truth.\n\n"
       "Writes OUT/<scenario>/<fleet>/: poses.csv (as `v2vlp record`), truth.csv, links.csv, the\n"
-      "replay files (beacons.csv, photodiode.csv, stations.csv, fleet.json) and the plots; and\n"
-      "OUT/report.json, OUT/report.md over all runs. Prints the report's tables and the plots.\n"
-      "Defaults: three scenarios x two fleets, the first 15 simulated seconds of each (about four\n"
-      "minutes on two cores; the scenarios have 60 s of traffic: --duration 60 runs them in full).\n"
+      "replay files (beacons.csv, photodiode.csv, stations.csv, fleet.json, gnss.csv), localizer.log\n"
+      "and the plots; and OUT/report.json, OUT/report.md over all runs. Prints the report's tables,\n"
+      "the plots, and per run why fits published nothing (poor fit, uncertain, ...).\n"
+      "Defaults: three scenarios x two fleets, the scenarios' full 60 s of traffic each (about six\n"
+      "minutes on two cores; --duration 15 for a quick look).\n"
       "Runs go --jobs at a time in child processes (embedded SUMO is one simulation per process).\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")

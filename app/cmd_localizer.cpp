@@ -57,12 +57,14 @@ int run_localizer(int argc, char** argv) {
        "rotation solvers), window (windowed least squares: methods window and snapshot)")
       ("max-beacon-gap", po::value(&max_gap)->default_value(options.matcher.max_beacon_gap_s),
        "widest beacon bracket interpolated across [s]")
-      ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)");
+      ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)")
+      ("day", "weight the readings with the daylight background current (740 uA; default: night, 51 uA)");
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
   options.matcher.max_beacon_gap_s = max_gap;
+  if (vm.count("day")) options.window.receiver_noise.background_current_a = v2vlp::ShotThermalParams::day().background_current_a;
   options.estimators.clear();
   for (std::size_t begin = 0; begin <= estimators.size();) {
     const std::size_t end = std::min(estimators.find(',', begin), estimators.size());

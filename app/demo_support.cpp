@@ -297,8 +297,7 @@ void add_stats(vp::ServiceStats& sum, const vp::ServiceStats& s) {
   sum.input.samples_received += s.input.samples_received;
   sum.input.samples_matched += s.input.samples_matched;
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r) sum.input.rejected[r] += s.input.rejected[r];
-  sum.estimator.samples += s.estimator.samples;
-  sum.estimator.solved += s.estimator.solved;
+  sum.estimator += s.estimator;
   sum.poses_published += s.poses_published;
   sum.publish_failures += s.publish_failures;
 }
