@@ -272,6 +272,21 @@ TEST(WindowNoisy, EmpiricalCovarianceMatchesReportedCovarianceAndTheBound) {
 
 // ---- Snapshot modes ----
 
+// A leader ahead of a follower with a front receiver: gap_m nose to tail and 0.8 m to the left at
+// t_ref, 3 deg of relative heading, each on its own constant speed and yaw rate.
+Scene leader_ahead(bool multiface, double ego_speed, double ego_yaw_rate, double nb_speed, double nb_yaw_rate, double gap_m) {
+  Scene s;
+  s.ego = testing::car_with_front_receiver(1, multiface);
+  s.neighbour = testing::car_with_tail_lights(2);
+  s.ego_motion = Motion{{0, 0}, 0.3, ego_speed, ego_yaw_rate};
+  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
+  Motion nb{{0, 0}, 0.0, nb_speed, nb_yaw_rate};
+  nb.yaw0 = e_ref.yaw + deg_to_rad(3) - nb_yaw_rate * s.t_ref;
+  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + gap_m, 0.8)) - nb.at(s.t_ref).position;
+  s.neighbour_motion = nb;
+  return s;
+}
+
 // Compass white noise: both vehicles' headings inside the window come from noisy compasses
 // (0.5 deg per beacon, issue 6's default). With the noise modelled (the heading coefficients as
 // nuisance states) the reported covariance, the bound and the spread of the errors agree; taken
@@ -292,15 +307,7 @@ class WindowCompassNoise : public ::testing::TestWithParam<CompassCase> {};
 TEST_P(WindowCompassNoise, ReportedCovarianceIncludesTheCompassWhiteNoise) {
   const CompassCase c = GetParam();
   Rng rng(123);
-  Scene s;
-  s.ego = testing::car_with_front_receiver(1, c.multiface);
-  s.neighbour = testing::car_with_tail_lights(2);
-  s.ego_motion = Motion{{0, 0}, 0.3, c.ego_speed_mps, c.ego_yaw_rate};
-  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
-  Motion nb{{0, 0}, 0.0, c.nb_speed_mps, c.nb_yaw_rate};
-  nb.yaw0 = e_ref.yaw + deg_to_rad(3) - c.nb_yaw_rate * s.t_ref;
-  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + c.gap_m, 0.8)) - nb.at(s.t_ref).position;
-  s.neighbour_motion = nb;
+  const Scene s = leader_ahead(c.multiface, c.ego_speed_mps, c.ego_yaw_rate, c.nb_speed_mps, c.nb_yaw_rate, c.gap_m);
   const RelativeState truth = s.truth();
   const auto noise = testing::default_noise_night();
   const WindowEstimator est(s.ego, noise);
@@ -402,15 +409,8 @@ class WindowOdometryNoise : public ::testing::TestWithParam<OdometryCase> {};
 TEST_P(WindowOdometryNoise, FitExplainsTheReadingsAndReportsItsSpread) {
   const OdometryCase c = GetParam();
   Rng rng(321);
-  Scene s;
-  s.ego = testing::car_with_front_receiver(1, c.multiface);
-  s.neighbour = testing::car_with_tail_lights(2);
-  s.ego_motion = Motion{{0, 0}, 0.3, c.ego_speed_mps, c.ego_yaw_rate};
-  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
-  Motion nb{{0, 0}, 0.0, std::max(0.0, c.ego_speed_mps - 1.0), c.nb_yaw_rate};
-  nb.yaw0 = e_ref.yaw + deg_to_rad(3) - c.nb_yaw_rate * s.t_ref;
-  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + c.gap_m, 0.8)) - nb.at(s.t_ref).position;
-  s.neighbour_motion = nb;
+  const Scene s = leader_ahead(c.multiface, c.ego_speed_mps, c.ego_yaw_rate, std::max(0.0, c.ego_speed_mps - 1.0),
+                               c.nb_yaw_rate, c.gap_m);
   const RelativeState truth = s.truth();
   const auto noise = testing::default_noise_night();
   const WindowEstimator est(s.ego, noise);

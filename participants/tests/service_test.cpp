@@ -44,15 +44,7 @@ class ServiceTest : public ::testing::Test {
   int domain() const { return test::test_domain_id(kBinaryOffset); }
 };
 
-template <class F>
-bool wait_until(F done, std::chrono::steady_clock::duration timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using test::wait_until;
 
 TEST_F(ServiceTest, ServicesOnOneParticipantShareTheTopicsAndRemoveOnlyWhatTheyCreated) {
   OwnedParticipant p(domain());

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <functional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace v2vlp::test {
@@ -31,6 +33,18 @@ inline int test_domain_id(int binary_offset) {
   const int base = 0;
 #endif
   return (base + binary_offset + index) % 233;
+}
+
+// Polls done() every 5 ms until it holds (true) or the timeout passes (false): DDS delivery and
+// discovery are asynchronous.
+template <class F>
+bool wait_until(F done, std::chrono::steady_clock::duration timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 }  // namespace v2vlp::test

@@ -26,15 +26,7 @@ constexpr int kBinaryOffset = 200;
 // Discovery in one process (shared memory) takes well under a second; this only bounds a failure.
 constexpr auto kMatchTimeout = 10s;
 
-template <class F>
-bool wait_until(F done, std::chrono::steady_clock::duration timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using v2vlp::test::wait_until;
 
 struct Emitted : BridgeSink {
   std::map<std::tuple<std::uint32_t, double>, Beacon> beacons;
