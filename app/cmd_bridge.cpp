@@ -40,8 +40,9 @@ int run_bridge(int argc, char** argv) {
   po::options_description opts(
       "v2vlp bridge (--scenario FILE.sumocfg | --traci HOST:PORT) [options]\n"
       "Steps SUMO and plays every vehicle's compass, odometry, LEDs and photodiodes: publishes\n"
-      "v2vlp/beacon, v2vlp/photodiode and v2vlp/ground_truth over DDS (times in the payload are\n"
-      "simulation time) and/or writes the replay files of `v2vlp vehicle --replay DIR`\n"
+      "v2vlp/beacon, v2vlp/photodiode, v2vlp/ground_truth and v2vlp/station_info (SUMO id per\n"
+      "station) over DDS (times in the payload are simulation time) and/or writes the replay\n"
+      "files of `v2vlp vehicle --replay DIR`\n"
       "(beacons.csv, photodiode.csv, truth.csv, links.csv, stations.csv, fleet.json, gnss.csv)\n"
       "into --csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n\nOptions");
   opts.add_options()

@@ -212,5 +212,36 @@
         <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
+
+    <!-- Who each station is (SUMO id, type): one sample per vehicle, kept for late joiners. -->
+    <data_writer profile_name="v2vlp_station_info_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="v2vlp_station_info_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

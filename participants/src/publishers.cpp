@@ -24,6 +24,7 @@ WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, c
     case Kind::photodiode: topic = &topics_->photodiode(); break;
     case Kind::relative_pose: topic = &topics_->relative_pose(); break;
     case Kind::ground_truth: topic = &topics_->ground_truth(); break;
+    case Kind::station_info: topic = &topics_->station_info(); break;
   }
   const std::string what = "create data writer " + topic->get_name() + " (profile " + profile + ")";
   publisher_ = participant.create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -90,6 +91,28 @@ bool GroundTruthPublisher::publish(const GroundTruthData& t) {
 
 bool GroundTruthPublisher::dispose(std::uint32_t station_id) {
   msg::GroundTruth key;
+  key.station_id(station_id);
+  return endpoint_.writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) == ReturnCode_t::RETCODE_OK;
+}
+
+StationInfoPublisher::StationInfoPublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
+    : endpoint_(participant, detail::WriterEndpoint::Kind::station_info, writer_profile) {}
+
+bool StationInfoPublisher::publish(const StationInfoData& info) {
+  // The IDL bounds: a longer string would fail in serialization, inside Fast DDS.
+  if (info.sumo_id.size() > 128 || info.vehicle_type.size() > 128 || info.vehicle_class.size() > 64) return false;
+  msg::StationInfo m;
+  m.station_id(info.station_id);
+  m.sumo_id(info.sumo_id);
+  m.vehicle_type(info.vehicle_type);
+  m.vehicle_class(info.vehicle_class);
+  m.length_m(info.length_m);
+  m.width_m(info.width_m);
+  return endpoint_.writer().write(&m);
+}
+
+bool StationInfoPublisher::dispose(std::uint32_t station_id) {
+  msg::StationInfo key;
   key.station_id(station_id);
   return endpoint_.writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) == ReturnCode_t::RETCODE_OK;
 }

@@ -29,6 +29,10 @@ template <> struct TopicOf<msg::PhotodiodeSample> {
   static dds::Topic& get(Topics& t) { return t.photodiode(); }
   static constexpr const char* profile = profile::photodiode_reader;
 };
+template <> struct TopicOf<msg::StationInfo> {
+  static dds::Topic& get(Topics& t) { return t.station_info(); }
+  static constexpr const char* profile = profile::station_info_reader;
+};
 template <> struct TopicOf<msg::GroundTruth> {
   static dds::Topic& get(Topics& t) { return t.ground_truth(); }
   static constexpr const char* profile = profile::ground_truth_reader;
@@ -99,5 +103,6 @@ template class Subscription<msg::RelativePose>;
 template class Subscription<msg::Beacon>;
 template class Subscription<msg::PhotodiodeSample>;
 template class Subscription<msg::GroundTruth>;
+template class Subscription<msg::StationInfo>;
 
 }  // namespace v2vlp::participants

@@ -62,14 +62,15 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
   // rx_station_filter.hpp, does not need them). They are not advertised in discovery: Fast DDS 2.9 would then touch its TypeObjectFactory on discovery threads, which
   // races with the rest of the process (see idl/strip_type_registration.cmake).
   register_types();
-  std::pair<const char*, dds::TypeSupport> wanted[4] = {
+  std::pair<const char*, dds::TypeSupport> wanted[kTopicCount] = {
       {kBeaconTopic, dds::TypeSupport(new CheckedType<msg::BeaconPubSubType>())},
       {kPhotodiodeTopic, dds::TypeSupport(new CheckedType<msg::PhotodiodeSamplePubSubType>())},
       {kRelativePoseTopic, dds::TypeSupport(new CheckedType<msg::RelativePosePubSubType>())},
       {kGroundTruthTopic, dds::TypeSupport(new CheckedType<msg::GroundTruthPubSubType>())},
+      {kStationInfoTopic, dds::TypeSupport(new CheckedType<msg::StationInfoPubSubType>())},
   };
   try {
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < kTopicCount; ++i) {
       const auto& [topic_name, type] = wanted[i];
       type->auto_fill_type_object(false);
       type->auto_fill_type_information(false);
@@ -107,7 +108,7 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
 void Topics::release() noexcept {
   if (registered_filter_) participant_.unregister_content_filter_factory(kRxStationFilterClass);
   registered_filter_ = false;
-  for (int i = 3; i >= 0; --i) {
+  for (int i = kTopicCount - 1; i >= 0; --i) {
     Entry& e = topics_[i];
     if (e.created_topic && e.topic) participant_.delete_topic(e.topic);
     e.topic = nullptr;

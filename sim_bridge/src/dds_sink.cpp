@@ -5,14 +5,25 @@
 namespace v2vlp::sim_bridge {
 
 DdsSink::DdsSink(eprosima::fastdds::dds::DomainParticipant& participant)
-    : beacons_(participant), photodiodes_(participant), truth_(participant) {}
+    : beacons_(participant), photodiodes_(participant), truth_(participant), stations_(participant) {}
 
-void DdsSink::on_vehicle_appeared(const VehicleAppeared& e) { emitters_[e.station_id] = e.config.emitters; }
+void DdsSink::on_vehicle_appeared(const VehicleAppeared& e) {
+  emitters_[e.station_id] = e.config.emitters;
+  participants::StationInfoData d;
+  d.station_id = e.station_id;
+  d.sumo_id = e.description.sumo_id;
+  d.vehicle_type = e.description.type_id;
+  d.vehicle_class = e.description.vehicle_class;
+  d.length_m = e.description.length_m;
+  d.width_m = e.description.width_m;
+  if (!stations_.publish(d)) ++rejected_.stations;
+}
 
 void DdsSink::on_vehicle_disappeared(const VehicleDisappeared& e) {
   // Its readers drop the station at once instead of waiting for their history to expire.
   if (!beacons_.dispose(e.station_id)) ++rejected_.beacons;
   if (!truth_.dispose(e.station_id)) ++rejected_.truth;
+  if (!stations_.dispose(e.station_id)) ++rejected_.stations;
   emitters_.erase(e.station_id);
 }
 

@@ -35,6 +35,13 @@ struct Emitted : BridgeSink {
   void on_beacon(const Beacon& b) override { beacons[{b.station_id, b.time_s}] = b; }
   void on_ground_truth(const GroundTruth& g) override { truth[{g.station_id, g.time_s}] = g; }
   void on_photodiode_sample(const PhotodiodeSample&) override { ++samples; }
+  void on_vehicle_appeared(const VehicleAppeared& e) override { present[e.station_id] = e.description; }
+  void on_vehicle_disappeared(const VehicleDisappeared& e) override {
+    present.erase(e.station_id);
+    ++departed;
+  }
+  std::map<std::uint32_t, VehicleDescription> present;
+  std::size_t departed = 0;
 };
 
 TEST(BridgeOverDds, PublishesBeaconsSamplesAndTruthThatASubscriberReceivesUnchanged) {
@@ -118,6 +125,50 @@ TEST(BridgeOverDds, PublishesBeaconsSamplesAndTruthThatASubscriberReceivesUnchan
     EXPECT_DOUBLE_EQ(g.x_m(), it->second.pose.position.x());
     EXPECT_DOUBLE_EQ(g.y_m(), it->second.pose.position.y());
     EXPECT_DOUBLE_EQ(g.heading_deg(), it->second.heading_deg);
+  }
+}
+
+// The SUMO id behind each station id, on v2vlp/station_info: a participant that joins after the
+// vehicles appeared still gets one sample per vehicle present (TRANSIENT_LOCAL), and none for a
+// vehicle that left (disposed).
+TEST(BridgeOverDds, PublishesEachPresentStationsSumoIdentityToLateJoiners) {
+  participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
+  const int domain = test::test_domain_id(kBinaryOffset);
+  participants::OwnedParticipant bridge_participant(domain);
+  LibsumoOptions o;
+  o.sumocfg = std::string(V2VLP_SCENARIOS_DIR) + "/urban/urban.sumocfg";
+  auto sumo = make_libsumo_simulation(o);
+  Bridge bridge(*sumo, BridgeConfig{});
+  Emitted emitted;
+  DdsSink dds(bridge_participant.get());
+  bridge.add_sink(emitted);
+  bridge.add_sink(dds);
+  while (bridge.time_s() < 60.0 - 1e-9) bridge.step();
+  ASSERT_FALSE(emitted.present.empty());
+  std::printf("%zu vehicles present, %zu departed\n", emitted.present.size(), emitted.departed);
+  ASSERT_GT(emitted.departed, 0u) << "the disposal needs a vehicle that left";
+  EXPECT_EQ(dds.rejected().stations, 0u);
+
+  participants::OwnedParticipant late(domain);
+  std::mutex m;
+  std::map<std::uint32_t, msg::StationInfo> received;
+  participants::StationInfoSubscription sub(late.get(), [&](const msg::StationInfo& s) {
+    std::lock_guard<std::mutex> lock(m);
+    received[s.station_id()] = s;
+  });
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> lock(m);
+    return received.size() >= emitted.present.size();
+  }, kMatchTimeout)) << received.size() << " of " << emitted.present.size();
+  std::lock_guard<std::mutex> lock(m);
+  EXPECT_EQ(received.size(), emitted.present.size()) << "a departed vehicle's identity must not reach a late joiner";
+  for (const auto& [id, d] : emitted.present) {
+    const auto it = received.find(id);
+    ASSERT_NE(it, received.end()) << "station " << id;
+    EXPECT_EQ(it->second.sumo_id(), d.sumo_id);
+    EXPECT_EQ(it->second.vehicle_type(), d.type_id);
+    EXPECT_EQ(it->second.vehicle_class(), d.vehicle_class);
+    EXPECT_DOUBLE_EQ(it->second.length_m(), d.length_m);
   }
 }
 

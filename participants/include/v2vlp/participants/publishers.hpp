@@ -26,7 +26,7 @@ namespace detail {
 // A Publisher + DataWriter on one of the v2vlp topics.
 class WriterEndpoint {
  public:
-  enum class Kind { beacon, photodiode, relative_pose, ground_truth };
+  enum class Kind { beacon, photodiode, relative_pose, ground_truth, station_info };
   WriterEndpoint(eprosima::fastdds::dds::DomainParticipant& participant, Kind kind, const std::string& profile);
   ~WriterEndpoint();
   WriterEndpoint(const WriterEndpoint&) = delete;
@@ -82,6 +82,25 @@ class GroundTruthPublisher {
                                 const std::string& writer_profile = profile::ground_truth_writer);
   bool publish(const GroundTruthData& truth);
   bool dispose(std::uint32_t station_id);  // the vehicle left the simulation
+  int matched_readers() const { return endpoint_.matched_readers(); }
+
+ private:
+  detail::WriterEndpoint endpoint_;
+};
+
+// Who a station is, on "v2vlp/station_info" (the SUMO bridge publishes one per vehicle).
+struct StationInfoData {
+  std::uint32_t station_id = 0;
+  std::string sumo_id, vehicle_type, vehicle_class;  // at most 128, 128, 64 characters
+  double length_m = 0.0, width_m = 0.0;
+};
+class StationInfoPublisher {
+ public:
+  explicit StationInfoPublisher(eprosima::fastdds::dds::DomainParticipant& participant,
+                                const std::string& writer_profile = profile::station_info_writer);
+  // False when DDS refuses the sample; a name longer than its bound is refused without trying.
+  bool publish(const StationInfoData& info);
+  bool dispose(std::uint32_t station_id);  // the vehicle left
   int matched_readers() const { return endpoint_.matched_readers(); }
 
  private:

@@ -56,5 +56,6 @@ using RelativePoseSubscription = Subscription<msg::RelativePose>;
 using BeaconSubscription = Subscription<msg::Beacon>;
 using PhotodiodeSubscription = Subscription<msg::PhotodiodeSample>;
 using GroundTruthSubscription = Subscription<msg::GroundTruth>;
+using StationInfoSubscription = Subscription<msg::StationInfo>;
 
 }  // namespace v2vlp::participants

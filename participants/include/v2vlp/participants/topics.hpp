@@ -19,6 +19,7 @@ inline constexpr const char* kBeaconTopic = "v2vlp/beacon";
 inline constexpr const char* kPhotodiodeTopic = "v2vlp/photodiode";
 inline constexpr const char* kRelativePoseTopic = "v2vlp/relative_pose";
 inline constexpr const char* kGroundTruthTopic = "v2vlp/ground_truth";
+inline constexpr const char* kStationInfoTopic = "v2vlp/station_info";
 
 // Registers the v2vlp TypeObjects with Fast DDS once per process (thread-safe). Call it before
 // creating a DomainParticipant that will carry v2vlp topics; Topics::attach calls it too.
@@ -35,6 +36,7 @@ class Topics {
   eprosima::fastdds::dds::Topic& photodiode() const { return *topics_[1].topic; }
   eprosima::fastdds::dds::Topic& relative_pose() const { return *topics_[2].topic; }
   eprosima::fastdds::dds::Topic& ground_truth() const { return *topics_[3].topic; }
+  eprosima::fastdds::dds::Topic& station_info() const { return *topics_[4].topic; }
 
   ~Topics();
   Topics(const Topics&) = delete;
@@ -50,7 +52,8 @@ class Topics {
     bool registered_type = false;
   };
   eprosima::fastdds::dds::DomainParticipant& participant_;
-  Entry topics_[4];
+  static constexpr int kTopicCount = 5;
+  Entry topics_[kTopicCount];
   bool registered_filter_ = false;  // the rx station filter class (rx_station_filter.hpp)
 };
 

@@ -26,8 +26,8 @@ class DdsSink final : public BridgeSink {
 
   // Samples DDS refused (each also logged by Fast DDS), per topic.
   struct Rejected {
-    std::uint64_t beacons = 0, samples = 0, truth = 0;
-    std::uint64_t total() const { return beacons + samples + truth; }
+    std::uint64_t beacons = 0, samples = 0, truth = 0, stations = 0;
+    std::uint64_t total() const { return beacons + samples + truth + stations; }
   };
   const Rejected& rejected() const { return rejected_; }
   // Beacon as the participants library carries it (exposed for tests).
@@ -37,6 +37,7 @@ class DdsSink final : public BridgeSink {
   participants::BeaconPublisher beacons_;
   participants::PhotodiodePublisher photodiodes_;
   participants::GroundTruthPublisher truth_;
+  participants::StationInfoPublisher stations_;
   std::map<std::uint32_t, std::vector<MountedEmitter>> emitters_;
   Rejected rejected_;
 };
