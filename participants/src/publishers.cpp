@@ -80,12 +80,7 @@ GroundTruthPublisher::GroundTruthPublisher(dds::DomainParticipant& participant, 
     : endpoint_(participant, detail::WriterEndpoint::Kind::ground_truth, writer_profile) {}
 
 bool GroundTruthPublisher::publish(const GroundTruthData& t) {
-  msg::GroundTruth m;
-  m.station_id(t.station_id);
-  m.time_s(t.time_s);
-  m.x_m(t.x_m);
-  m.y_m(t.y_m);
-  m.heading_deg(t.heading_deg);
+  msg::GroundTruth m = to_msg(t);
   return endpoint_.writer().write(&m);
 }
 
@@ -101,13 +96,7 @@ StationInfoPublisher::StationInfoPublisher(dds::DomainParticipant& participant, 
 bool StationInfoPublisher::publish(const StationInfoData& info) {
   // The IDL bounds: a longer string would fail in serialization, inside Fast DDS.
   if (info.sumo_id.size() > 128 || info.vehicle_type.size() > 128 || info.vehicle_class.size() > 64) return false;
-  msg::StationInfo m;
-  m.station_id(info.station_id);
-  m.sumo_id(info.sumo_id);
-  m.vehicle_type(info.vehicle_type);
-  m.vehicle_class(info.vehicle_class);
-  m.length_m(info.length_m);
-  m.width_m(info.width_m);
+  msg::StationInfo m = to_msg(info);
   return endpoint_.writer().write(&m);
 }
 

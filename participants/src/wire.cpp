@@ -9,6 +9,27 @@ namespace v2vlp::participants {
 double boresight_yaw_to_deg(double boresight_rad) { return wrap_360(-rad_to_deg(boresight_rad)); }
 double boresight_deg_to_yaw(double boresight_deg) { return wrap_pi(-deg_to_rad(boresight_deg)); }
 
+msg::GroundTruth to_msg(const GroundTruthData& t) {
+  msg::GroundTruth m;
+  m.station_id(t.station_id);
+  m.time_s(t.time_s);
+  m.x_m(t.x_m);
+  m.y_m(t.y_m);
+  m.heading_deg(t.heading_deg);
+  return m;
+}
+
+msg::StationInfo to_msg(const StationInfoData& info) {
+  msg::StationInfo m;
+  m.station_id(info.station_id);
+  m.sumo_id(info.sumo_id);
+  m.vehicle_type(info.vehicle_type);
+  m.vehicle_class(info.vehicle_class);
+  m.length_m(info.length_m);
+  m.width_m(info.width_m);
+  return m;
+}
+
 msg::Beacon to_msg(const BeaconData& b) {
   msg::Beacon m;
   m.station_id(b.station_id);

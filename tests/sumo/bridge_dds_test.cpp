@@ -44,6 +44,24 @@ struct Emitted : BridgeSink {
   std::size_t departed = 0;
 };
 
+// A scenario stepped by the bridge, whose output goes both to `emitted` and over DDS.
+struct BridgeRun {
+  std::unique_ptr<TrafficSimulation> sumo;
+  Bridge bridge;
+  Emitted emitted;
+  DdsSink dds;
+  BridgeRun(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& scenario)
+      : sumo(make_libsumo_simulation(options(scenario))), bridge(*sumo, BridgeConfig{}), dds(participant) {
+    bridge.add_sink(emitted);
+    bridge.add_sink(dds);
+  }
+  static LibsumoOptions options(const std::string& scenario) {
+    LibsumoOptions o;
+    o.sumocfg = std::string(V2VLP_SCENARIOS_DIR) + "/" + scenario + "/" + scenario + ".sumocfg";
+    return o;
+  }
+};
+
 TEST(BridgeOverDds, PublishesBeaconsSamplesAndTruthThatASubscriberReceivesUnchanged) {
   participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
   const int domain = test::test_domain_id(kBinaryOffset);
@@ -66,14 +84,10 @@ TEST(BridgeOverDds, PublishesBeaconsSamplesAndTruthThatASubscriberReceivesUnchan
     ++samples;
   });
 
-  LibsumoOptions o;
-  o.sumocfg = std::string(V2VLP_SCENARIOS_DIR) + "/highway/highway.sumocfg";
-  auto sumo = make_libsumo_simulation(o);
-  Bridge bridge(*sumo, BridgeConfig{});
-  Emitted emitted;
-  DdsSink dds(bridge_participant.get());
-  bridge.add_sink(emitted);
-  bridge.add_sink(dds);
+  BridgeRun run(bridge_participant.get(), "highway");
+  Bridge& bridge = run.bridge;
+  const Emitted& emitted = run.emitted;
+  const DdsSink& dds = run.dds;
   ASSERT_TRUE(wait_until([&] {
     return beacon_sub.matched_writers() > 0 && truth_sub.matched_writers() > 0 && pd_sub.matched_writers() > 0;
   }, kMatchTimeout));
@@ -135,14 +149,10 @@ TEST(BridgeOverDds, PublishesEachPresentStationsSumoIdentityToLateJoiners) {
   participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
   const int domain = test::test_domain_id(kBinaryOffset);
   participants::OwnedParticipant bridge_participant(domain);
-  LibsumoOptions o;
-  o.sumocfg = std::string(V2VLP_SCENARIOS_DIR) + "/urban/urban.sumocfg";
-  auto sumo = make_libsumo_simulation(o);
-  Bridge bridge(*sumo, BridgeConfig{});
-  Emitted emitted;
-  DdsSink dds(bridge_participant.get());
-  bridge.add_sink(emitted);
-  bridge.add_sink(dds);
+  BridgeRun run(bridge_participant.get(), "urban");
+  Bridge& bridge = run.bridge;
+  const Emitted& emitted = run.emitted;
+  const DdsSink& dds = run.dds;
   while (bridge.time_s() < 60.0 - 1e-9) bridge.step();
   ASSERT_FALSE(emitted.present.empty());
   std::printf("%zu vehicles present, %zu departed\n", emitted.present.size(), emitted.departed);

@@ -6,6 +6,7 @@
 #include "v2vlp_types.h"
 #include "v2vlp/participants/estimator.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
+#include "v2vlp/participants/publishers.hpp"
 
 namespace v2vlp::participants {
 
@@ -15,6 +16,8 @@ msg::PhotodiodeSample to_msg(const PhotodiodeData& sample);
 PhotodiodeData from_msg(const msg::PhotodiodeSample& sample);
 // Fills range and bearing from the position; covariance_available from the estimate.
 msg::RelativePose to_msg(const RelativePoseEstimate& pose);
+msg::GroundTruth to_msg(const GroundTruthData& truth);
+msg::StationInfo to_msg(const StationInfoData& info);
 
 // Mount boresight: yaw offset (radians, CCW) <-> degrees added to the heading (clockwise), [0, 360).
 double boresight_yaw_to_deg(double boresight_rad);
