@@ -3,6 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(v2vlp_io
   src/csv.cpp
   src/fleet.cpp
+  src/light_map.cpp
   src/solve_csv.cpp
 )
 add_library(v2vlp::io ALIAS v2vlp_io)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "json_reader.hpp"
 #include "v2vlp/localization/angles.hpp"
 
 namespace v2vlp::io {
@@ -26,69 +27,13 @@ const VehicleConfig* Fleet::find(std::uint32_t station_id) const {
 }
 
 namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& reason) const {
-    throw FleetError(source_, path, reason);
-  }
-
-  const json& member(const json& object, const std::string& path, const char* key) const {
-    auto it = object.find(key);
-    if (it == object.end()) fail(path + "." + key, "missing");
-    return *it;
-  }
-
-  double number(const json& object, const std::string& path, const char* key) const {
-    return as_number(member(object, path, key), path + "." + key);
-  }
-  double number_or(const json& object, const std::string& path, const char* key, double fallback) const {
-    auto it = object.find(key);
-    return it == object.end() ? fallback : as_number(*it, path + "." + key);
-  }
-  double as_number(const json& value, const std::string& path) const {
-    if (!value.is_number()) fail(path, "must be a number, not " + std::string(value.type_name()));
-    const double v = value.get<double>();
-    if (!std::isfinite(v)) fail(path, "must be finite");
-    return v;
-  }
-  double positive(const json& object, const std::string& path, const char* key) const {
-    const double v = number(object, path, key);
-    if (!(v > 0.0)) fail(path + "." + key, "must be > 0");
-    return v;
-  }
-  std::uint32_t id(const json& object, const std::string& path, const char* key) const {
-    const json& v = member(object, path, key);
-    if (!v.is_number_integer() || v.get<long long>() < 0 ||
-        v.get<long long>() > static_cast<long long>(std::numeric_limits<std::uint32_t>::max()))
-      fail(path + "." + key, "must be an integer in [0, 4294967295]");
-    return static_cast<std::uint32_t>(v.get<long long>());
-  }
-  const json& array(const json& object, const std::string& path, const char* key) const {
-    const json& v = member(object, path, key);
-    if (!v.is_array()) fail(path + "." + key, "must be an array");
-    return v;
-  }
-
- private:
-  std::string source_;
-};
-
-std::string at(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
-
+using Reader = JsonReader<FleetError>;
+std::string at(const std::string& path, std::size_t i) { return json_index(path, i); }
 }  // namespace
 
 Fleet read_fleet(std::istream& in, const std::string& source_name) {
   const Reader r(source_name);
-  json doc;
-  try {
-    doc = json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond double (1e400)
-    r.fail("", std::string("malformed JSON: ") + e.what());
-  }
-  if (!doc.is_object()) r.fail("", "the document must be an object with a \"vehicles\" array");
+  const json doc = r.parse_object(in, "a \"vehicles\" array");
   auto vit = doc.find("vehicles");
   if (vit == doc.end()) r.fail("vehicles", "missing");
   if (!vit->is_array()) r.fail("vehicles", "must be an array");
@@ -143,6 +88,25 @@ Fleet read_fleet(std::istream& in, const std::string& source_name) {
       d.mount = {r.number(jd[k], dp, "x_m"), r.number(jd[k], dp, "y_m")};
       d.boresight_rad = wrap_pi(-deg_to_rad(r.number(jd[k], dp, "boresight_deg")));
       v.detectors.push_back(d);
+    }
+
+    if (auto jr = jv.find("roof"); jr != jv.end() && !jr->is_null()) {
+      const std::string rp = vp + ".roof";
+      if (!jr->is_object()) r.fail(rp, "must be an object");
+      RoofDetector roof;
+      roof.detector_id = r.id(*jr, rp, "detector_id");
+      if (detectors.count(roof.detector_id))
+        r.fail(rp + ".detector_id", "duplicate detector id " + std::to_string(roof.detector_id));
+      roof.detector.area_m2 = r.positive(*jr, rp, "area_m2");
+      roof.detector.gain = r.number_or(*jr, rp, "gain", 1.0);
+      if (!(roof.detector.gain > 0.0)) r.fail(rp + ".gain", "must be > 0");
+      roof.detector.noise_w = r.number_or(*jr, rp, "noise_w", 0.0);
+      const double fov_deg = r.number(*jr, rp, "fov_deg");
+      if (!(fov_deg > 0.0 && fov_deg <= 90.0)) r.fail(rp + ".fov_deg", "must be in (0, 90]");
+      roof.detector.fov_rad = std::min(deg_to_rad(fov_deg), kPi / 2.0);
+      roof.height_m = r.number(*jr, rp, "height_m");
+      if (!(roof.height_m >= 0.0)) r.fail(rp + ".height_m", "must be >= 0");
+      v.roof = roof;
     }
     fleet.vehicles.push_back(std::move(v));
   }

@@ -134,6 +134,32 @@ TEST(Fleet, ANumberBeyondTheRangeOfDoubleIsADocumentLevelErrorNotACrash) {
   EXPECT_NE(std::string(e.what()).find("1e3010"), std::string::npos) << e.what();
 }
 
+TEST(Fleet, AnOptionalRoofDetectorIsReadWithItsHeight) {
+  const auto fleet = parse(R"({"vehicles":[{"station_id":1,"emitters":[],
+    "detectors":[{"detector_id":0,"area_m2":1e-4,"fov_deg":70,"x_m":2,"y_m":0,"boresight_deg":0}],
+    "roof":{"detector_id":10,"area_m2":4e-5,"gain":2.5,"fov_deg":70,"height_m":1.45}},
+    {"station_id":2,"emitters":[],"detectors":[]}]})");
+  const auto* v1 = fleet.find(1);
+  ASSERT_TRUE(v1 && v1->roof);
+  EXPECT_EQ(v1->roof->detector_id, 10u);
+  EXPECT_EQ(v1->roof->detector.area_m2, 4e-5);
+  EXPECT_EQ(v1->roof->detector.gain, 2.5);
+  EXPECT_NEAR(v1->roof->detector.fov_rad, v2vlp::deg_to_rad(70.0), kAngleTolerance);
+  EXPECT_EQ(v1->roof->height_m, 1.45);
+  EXPECT_FALSE(fleet.find(2)->roof.has_value());
+}
+
+TEST(Fleet, ARoofDetectorNeedsItsOwnIdAndAHeight) {
+  const std::string head = R"({"vehicles":[{"station_id":1,"emitters":[],
+    "detectors":[{"detector_id":0,"area_m2":1e-4,"fov_deg":70,"x_m":2,"y_m":0,"boresight_deg":0}],"roof":)";
+  EXPECT_EQ(error_of(head + R"({"detector_id":0,"area_m2":4e-5,"fov_deg":70,"height_m":1.5}}]})").path(),
+            "vehicles[0].roof.detector_id");
+  EXPECT_EQ(error_of(head + R"({"detector_id":9,"area_m2":4e-5,"fov_deg":70}}]})").path(), "vehicles[0].roof.height_m");
+  EXPECT_EQ(error_of(head + R"({"detector_id":9,"area_m2":4e-5,"fov_deg":95,"height_m":1.5}}]})").path(),
+            "vehicles[0].roof.fov_deg");
+  EXPECT_EQ(error_of(head + R"(7}]})").path(), "vehicles[0].roof");
+}
+
 TEST(Fleet, AMissingFileIsAnErrorNamingIt) {
   try {
     v2vlp::io::read_fleet_file("no/such/FLEET.json");

@@ -65,14 +65,20 @@ const FixedLight* FixedLightLocator::find(std::uint32_t id) const {
   return nullptr;
 }
 
-std::optional<double> FixedLightLocator::predict(const FixedLight& light, const Eigen::Vector2d& xy) const {
-  const double vertical = light.position.z() - height_;
+std::optional<double> fixed_light_power(const FixedLight& light, const Detector& roof, double detector_height_m,
+                                        const Eigen::Vector2d& xy) {
+  const double vertical = light.position.z() - detector_height_m;
+  if (!(vertical > 0.0)) return std::nullopt;
   const double d = std::sqrt((light.position.head<2>() - xy).squaredNorm() + vertical * vertical);
   const double angle = std::acos(std::min(1.0, vertical / d));
   LinkAngles a;
   a.irradiance = angle;  // the light points straight down, the detector straight up
   a.incidence = angle;
-  return Channel(light.emitter, roof_).received_power(d, a);
+  return Channel(light.emitter, roof).received_power(d, a);
+}
+
+std::optional<double> FixedLightLocator::predict(const FixedLight& light, const Eigen::Vector2d& xy) const {
+  return fixed_light_power(light, roof_, height_, xy);
 }
 
 namespace {

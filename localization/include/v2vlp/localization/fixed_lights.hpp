@@ -20,8 +20,12 @@
 
 namespace v2vlp {
 
+// Station ids from here up belong to infrastructure: a fixed light's id is the station id its
+// modulation carries, and vehicles count below it, so that the two can never be confused.
+constexpr std::uint32_t kFirstInfrastructureStationId = 0x80000000u;
+
 struct FixedLight {
-  std::uint32_t light_id = 0;
+  std::uint32_t light_id = 0;  // the station id the light carries (>= kFirstInfrastructureStationId in a map)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world ENU [m]; the light points down (-z)
   Emitter emitter;
 };
@@ -30,6 +34,12 @@ struct FixedLightReading {
   std::uint32_t light_id = 0;
   double rss_w = 0.0;
 };
+
+// Noiseless reading of one light at an upward detector (roof) at height detector_height_m whose
+// horizontal position is xy; nullopt when the light is outside the detector's field of view or
+// not above it. The one model of these readings: the locator fits it, simulators draw from it.
+std::optional<double> fixed_light_power(const FixedLight& light, const Detector& roof, double detector_height_m,
+                                        const Eigen::Vector2d& xy);
 
 // Linear least squares for the point whose horizontal distances to the anchors are `ranges`
 // (seed 001 Eqs. 10-13 with every light against the first). nullopt with fewer than three

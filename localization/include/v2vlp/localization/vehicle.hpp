@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "v2vlp/localization/channel.hpp"
@@ -41,12 +42,21 @@ struct MountedDetector {
   double boresight_rad = 0.0;
 };
 
+// An upward-facing photodiode on the roof, at the vehicle centre, for fixed lights overhead
+// (street, tunnel, garage lights: fixed_lights.hpp). Its field of view is about the vertical.
+struct RoofDetector {
+  std::uint32_t detector_id = 0;
+  Detector detector;
+  double height_m = 1.5;  // above the road surface [m]
+};
+
 struct VehicleConfig {
   std::uint32_t station_id = 0;
   double length_m = 4.5;
   double width_m = 1.8;
   std::vector<MountedEmitter> emitters;
   std::vector<MountedDetector> detectors;
+  std::optional<RoofDetector> roof;  // none: the vehicle does not see fixed lights
 
   const MountedEmitter* find_emitter(std::uint32_t led_id) const {
     for (const auto& e : emitters) if (e.led_id == led_id) return &e;
