@@ -32,6 +32,19 @@ void BridgeConfig::validate() const {
   non_negative(odometry_accel_density, "odometry_accel_density");
   gnss.validate();
   if (first_station_id == 0) throw std::invalid_argument("first_station_id must be >= 1 (0 is reserved)");
+  if (first_station_id >= kFirstInfrastructureStationId)
+    throw std::invalid_argument("first_station_id must be below the infrastructure ids (" +
+                                std::to_string(kFirstInfrastructureStationId) + ")");
+  std::set<std::uint32_t> light_ids;
+  for (const FixedLight& l : fixed_lights) {
+    const std::string which = "fixed_lights: light " + std::to_string(l.light_id);
+    if (l.light_id < kFirstInfrastructureStationId)
+      throw std::invalid_argument(which + ": id must be >= " + std::to_string(kFirstInfrastructureStationId));
+    if (!light_ids.insert(l.light_id).second) throw std::invalid_argument(which + ": duplicate id");
+    if (!l.position.allFinite() || !(l.position.z() > 0.0))
+      throw std::invalid_argument(which + ": position must be finite and above the road");
+    l.emitter.validate();
+  }
   optics.validate();
 }
 
@@ -197,9 +210,13 @@ struct Bridge::Impl {
       placed.push_back(p);
       by_station[v.station_id] = &v;
     }
-    for (const VisibleLink& link : optics.visible_links(placed)) {
+    std::vector<VisibleLink> links = optics.visible_links(placed);
+    const std::vector<VisibleLink> overhead = optics.fixed_light_links(placed, config.fixed_lights);
+    links.insert(links.end(), overhead.begin(), overhead.end());
+    for (const VisibleLink& link : links) {
       VehicleState& rx = *by_station.at(link.rx_station_id);
       const MountedDetector* det = rx.config.find_detector(link.detector_id);
+      const Detector& detector = det ? det->detector : rx.config.roof->detector;  // else a fixed light's link
       PhotodiodeSample sample;
       sample.time_s = s;
       sample.rx_station_id = link.rx_station_id;
@@ -207,7 +224,7 @@ struct Bridge::Impl {
       sample.tx_station_id = link.tx_station_id;
       sample.led_id = link.led_id;
       sample.noiseless_w = link.power_w;
-      sample.rss_w = optics.reading_w(link.power_w, det->detector.area_m2, rx.rng);
+      sample.rss_w = optics.reading_w(link.power_w, detector.area_m2, rx.rng);
       ++counters.samples;
       emit([&](BridgeSink& sink) { sink.on_photodiode_sample(sample); });
     }

@@ -44,6 +44,13 @@ std::string fleet_json(const std::vector<VehicleConfig>& vehicles) {
                                 {"x_m", d.mount.x()},
                                 {"y_m", d.mount.y()},
                                 {"boresight_deg", boresight_yaw_to_deg(d.boresight_rad)}});
+    if (v.roof)
+      j["roof"] = {{"detector_id", v.roof->detector_id},
+                   {"area_m2", v.roof->detector.area_m2},
+                   {"gain", v.roof->detector.gain},
+                   {"noise_w", v.roof->detector.noise_w},
+                   {"fov_deg", rad_to_deg(v.roof->detector.fov_rad)},
+                   {"height_m", v.roof->height_m}};
     root["vehicles"].push_back(std::move(j));
   }
   return root.dump(2) + "\n";

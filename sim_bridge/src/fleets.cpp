@@ -35,14 +35,21 @@ MountedEmitter lamp(std::uint32_t id, double power_w, double semi_angle_deg, dou
   return e;
 }
 
-MountedDetector photodiode(std::uint32_t id, double x, double boresight) {
+Detector default_photodiode() {
   using D = SensorDefaults;
+  Detector d;
+  d.area_m2 = D::kDetectorAreaM2;
+  d.fov_rad = deg_to_rad(D::kDetectorFovDeg);
+  d.gain = Detector::concentrator_gain(D::kConcentratorIndex, d.fov_rad);
+  d.noise_w = 0.0;
+  d.validate();
+  return d;
+}
+
+MountedDetector photodiode(std::uint32_t id, double x, double boresight) {
   MountedDetector d;
   d.detector_id = id;
-  d.detector.area_m2 = D::kDetectorAreaM2;
-  d.detector.fov_rad = deg_to_rad(D::kDetectorFovDeg);
-  d.detector.gain = Detector::concentrator_gain(D::kConcentratorIndex, d.detector.fov_rad);
-  d.detector.noise_w = 0.0;
+  d.detector = default_photodiode();
   d.mount = Eigen::Vector2d(x, 0.0);
   d.boresight_rad = boresight;
   d.detector.validate();
@@ -79,6 +86,7 @@ VehicleConfig default_vehicle_config(FleetKind fleet, const VehicleDescription& 
     c.detectors = {photodiode(0, front, -face), photodiode(1, front, 0.0), photodiode(2, front, face),
                    photodiode(3, rear, kPi - face), photodiode(4, rear, kPi), photodiode(5, rear, wrap_pi(kPi + face))};
   }
+  if (vehicle.vehicle_class == "passenger") c.roof = RoofDetector{D::kRoofDetectorId, default_photodiode(), D::kRoofHeightM};
   return c;
 }
 

@@ -136,4 +136,53 @@ std::vector<VisibleLink> Optics::visible_links(const std::vector<PlacedVehicle>&
   return links;
 }
 
+std::vector<VisibleLink> Optics::fixed_light_links(const std::vector<PlacedVehicle>& vehicles,
+                                                   const std::vector<FixedLight>& lights) {
+  std::vector<VisibleLink> links;
+  if (lights.empty()) return links;
+  // A roof photodiode sees a light only within its field of view about the vertical, so only
+  // lights within this horizontal reach of it; lights are few (a tunnel's hundreds), vehicles
+  // are looked up in a grid of that size.
+  double reach = 0.0;
+  for (const auto& v : vehicles) {
+    if (v.config == nullptr) throw std::invalid_argument("Optics::fixed_light_links: a vehicle has no config");
+    if (!v.config->roof) continue;
+    for (const auto& l : lights)
+      reach = std::max(reach, (l.position.z() - v.config->roof->height_m) * std::tan(v.config->roof->detector.fov_rad));
+  }
+  reach = std::min(reach, config_.max_range_m);
+  if (!(reach > 0.0)) return links;
+  UniformGrid grid(reach);
+  for (std::uint32_t i = 0; i < vehicles.size(); ++i)
+    if (vehicles[i].config->roof) grid.insert(vehicles[i].pose.position, i);
+  const Eigen::Vector2d box(reach, reach);
+  for (const FixedLight& light : lights) {
+    const Eigen::Vector2d at = light.position.head<2>();
+    grid.for_each_in_box(at - box, at + box, [&](std::uint32_t i) {
+      const PlacedVehicle& v = vehicles[i];
+      const RoofDetector& roof = *v.config->roof;
+      ++counters_.candidate_links;
+      const double vertical = light.position.z() - roof.height_m;
+      const double d = std::hypot((at - v.pose.position).norm(), vertical);
+      if (d > config_.max_range_m) { ++counters_.out_of_range; return; }
+      const std::optional<double> p = fixed_light_power(light, roof.detector, roof.height_m, v.pose.position);
+      if (!p) { ++counters_.outside_angles; return; }
+      const double n = roof.detector.noise_w;
+      const double power = n + (*p - n) * std::pow(10.0, -0.1 * config_.attenuation_db_per_m * d);
+      if (config_.noise && config_.min_reading_snr > 0.0 &&
+          power - n < config_.min_reading_snr * noise_for(roof.detector.area_m2).sigma_w(power - n)) {
+        ++counters_.below_decode_snr;
+        return;
+      }
+      ++counters_.visible;
+      ++counters_.fixed_light_links;
+      links.push_back({v.config->station_id, roof.detector_id, light.light_id, 0u, d, power});
+    });
+  }
+  std::sort(links.begin(), links.end(), [](const VisibleLink& a, const VisibleLink& b) {
+    return std::tie(a.rx_station_id, a.tx_station_id) < std::tie(b.rx_station_id, b.tx_station_id);
+  });
+  return links;
+}
+
 }  // namespace v2vlp::sim_bridge

@@ -3,7 +3,7 @@ if(NOT TARGET v2vlp::sim_bridge)
   return()  # configured with -DV2VLP_WITH_SUMO=OFF
 endif()
 add_executable(v2vlp_sumo_tests bridge_highway_test.cpp scenarios_test.cpp sanitizer_defaults.cpp)
-target_link_libraries(v2vlp_sumo_tests PRIVATE v2vlp::sim_bridge GTest::gtest_main v2vlp::warnings)
+target_link_libraries(v2vlp_sumo_tests PRIVATE v2vlp::sim_bridge v2vlp::io GTest::gtest_main v2vlp::warnings)
 target_compile_definitions(v2vlp_sumo_tests PRIVATE
   V2VLP_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   V2VLP_SUMO_BINARY="${V2VLP_SUMO_BINARY}"

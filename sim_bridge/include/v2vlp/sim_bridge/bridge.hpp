@@ -110,8 +110,11 @@ struct BridgeConfig {
   // sensors' draws do not depend on it.
   GnssNoiseParams gnss;
   std::uint64_t seed = 1;            // every random draw derives from it
-  // Station ids count up from here in order of departure.
+  // Station ids count up from here in order of departure (below kFirstInfrastructureStationId).
   std::uint32_t first_station_id = 1;
+  // Fixed lights overhead (a tunnel's or garage's: io::read_light_map), seen by the vehicles'
+  // roof photodiodes; their samples carry the light's id as tx_station_id and led_id 0.
+  std::vector<FixedLight> fixed_lights;
   // Overrides default_vehicle_config (e.g. from a fleet file); called once per vehicle.
   std::function<VehicleConfig(const VehicleDescription&, std::uint32_t station_id)> vehicle_config;
   void validate() const;  // throws std::invalid_argument naming the field

@@ -35,6 +35,11 @@ struct SensorDefaults {
   // Light inset from the side of vehicles other than passenger cars (no source gives their
   // lamp positions; the passenger car's 0.7 m on a 1.8 m body is a 0.2 m inset).
   static constexpr double kOtherClassLightInsetM = 0.2;
+  // Roof photodiode for fixed lights overhead (seed 001's receiver looks straight up): the
+  // same photodiode, at the centre of a passenger car's roof. 1.5 m: a typical saloon's height
+  // (1.4-1.5 m). Vehicles of other classes carry none (SUMO gives no height to place it).
+  static constexpr std::uint32_t kRoofDetectorId = 10;
+  static constexpr double kRoofHeightM = 1.5;
 };
 
 // SUMO's description of one vehicle, fixed while it drives.
@@ -49,7 +54,8 @@ struct VehicleDescription {
 // The mounted LEDs and photodiodes of one vehicle of a fleet. LED ids: 0, 1 tail lights
 // (right, left), 2, 3 headlights (right, left). Detector ids: front faces first (0 or 0..2,
 // boresights in increasing yaw order, i.e. right to left), then the rear faces.
-// Mounts sit on the vehicle outline: x = +-length/2. Throws std::invalid_argument on a
+// Mounts sit on the vehicle outline: x = +-length/2. Passenger cars of both fleets also carry the
+// roof photodiode (kRoofDetectorId). Throws std::invalid_argument on a
 // non-positive or non-finite length or width.
 VehicleConfig default_vehicle_config(FleetKind fleet, const VehicleDescription& vehicle, std::uint32_t station_id);
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "v2vlp/localization/fixed_lights.hpp"
 #include "v2vlp/localization/noise.hpp"
 #include "v2vlp/localization/vehicle.hpp"
 
@@ -53,16 +54,25 @@ struct OpticsCounters {
   std::uint64_t occluded = 0;         // line of sight crosses another vehicle's footprint
   std::uint64_t below_decode_snr = 0;  // too little light to decode the LED's identity
   std::uint64_t visible = 0;
+  std::uint64_t fixed_light_links = 0;  // roof photodiode <- fixed light links made (also in visible)
 };
 
 class Optics {
  public:
   explicit Optics(const OpticsConfig& config);  // throws std::invalid_argument
   const OpticsConfig& config() const { return config_; }
+  // The receiver noise every reading is drawn with (the lighting's background, the config's
+  // responsivity, bandwidth and averaging): what a receiver should weight them with.
+  const ShotThermalParams& noise_params() const { return noise_params_; }
 
   // Every visible link among the vehicles, sorted by (rx, detector, tx, led). Vehicles are
   // paired through a uniform grid; occluders are looked up in the same grid.
   std::vector<VisibleLink> visible_links(const std::vector<PlacedVehicle>& vehicles);
+  // Every fixed light overhead that a vehicle's roof photodiode sees (tx_station_id: the light's
+  // id, led_id 0), by the shared model (fixed_light_power), with the same range, extinction and
+  // decode threshold as the links between vehicles. Vehicles do not occlude lights overhead.
+  std::vector<VisibleLink> fixed_light_links(const std::vector<PlacedVehicle>& vehicles,
+                                             const std::vector<FixedLight>& lights);
   // A noisy reading of a link's power at a detector of that area (identity when noise is off).
   double reading_w(double power_w, double detector_area_m2, Rng& rng);
   // The reading's standard deviation [W].
