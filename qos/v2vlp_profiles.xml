@@ -185,6 +185,37 @@
       </qos>
     </data_reader>
 
+    <!-- Absolute poses from fixed lights: the same contract as the relative poses. -->
+    <data_writer profile_name="v2vlp_absolute_pose_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>20</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>100000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_writer>
+    <data_reader profile_name="v2vlp_absolute_pose_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>100</depth>
+        </historyQos>
+        <resourceLimitsQos><max_samples>0</max_samples><max_instances>0</max_instances></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+    </data_reader>
+
     <!-- Ground truth (simulation only): the latest position per station. -->
     <data_writer profile_name="v2vlp_ground_truth_writer">
       <topic>

@@ -88,11 +88,17 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
       log_(options.log),
       matcher_(ego, options.matcher, options.log),
       estimator_(make_estimator(options, ego)),
+      lights_(!options.fixed_lights.empty() && ego.roof
+                  ? std::make_unique<FixedLightTracker>(ego, options.fixed_lights, options.fixed_light)
+                  : nullptr),
       topics_(Topics::attach(participant)),
       participant_(participant) {
   try {
     pose_writer_ = std::make_unique<detail::WriterEndpoint>(participant, detail::WriterEndpoint::Kind::relative_pose,
                                                             options.relative_pose_writer_profile);
+    if (lights_)
+      absolute_writer_ = std::make_unique<detail::WriterEndpoint>(
+          participant, detail::WriterEndpoint::Kind::absolute_pose, options.absolute_pose_writer_profile);
     subscriber_ = participant.create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
     if (!subscriber_) throw std::runtime_error("create subscriber for the localization service");
 
@@ -141,6 +147,7 @@ void LocalizationService::release() noexcept {
   if (subscriber_) participant_.delete_subscriber(subscriber_);
   subscriber_ = nullptr;
   pose_writer_.reset();
+  absolute_writer_.reset();
 }
 
 LocalizationService::~LocalizationService() { release(); }
@@ -161,6 +168,7 @@ ServiceStats LocalizationService::stats() const {
   ServiceStats s = counters_;
   s.input = matcher_.stats();
   s.estimator = estimator_->stats();
+  if (lights_) s.fixed_lights = lights_->stats();
   return s;
 }
 
@@ -171,7 +179,20 @@ void LocalizationService::handle_beacon(const BeaconData& beacon) {
 
 void LocalizationService::handle_sample(const PhotodiodeData& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // Another vehicle's samples (an unfiltered reader) go on to the matcher, which counts them.
+  if (lights_ && sample.rx_station_id == station_id_ && lights_->knows(sample.tx_station_id)) {
+    if (auto fix = lights_->add(sample)) publish(*fix);
+    return;
+  }
   publish(matcher_.add_sample(sample));
+}
+
+void LocalizationService::publish(const AbsolutePoseEstimate& fix) {
+  msg::AbsolutePose out = to_msg(fix);
+  if (absolute_writer_->writer().write(&out))
+    ++counters_.absolute_poses_published;
+  else
+    ++counters_.publish_failures;
 }
 
 void LocalizationService::publish(const std::vector<MatchedSample>& matched) {

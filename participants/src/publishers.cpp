@@ -23,6 +23,7 @@ WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, c
     case Kind::beacon: topic = &topics_->beacon(); break;
     case Kind::photodiode: topic = &topics_->photodiode(); break;
     case Kind::relative_pose: topic = &topics_->relative_pose(); break;
+    case Kind::absolute_pose: topic = &topics_->absolute_pose(); break;
     case Kind::ground_truth: topic = &topics_->ground_truth(); break;
     case Kind::station_info: topic = &topics_->station_info(); break;
   }

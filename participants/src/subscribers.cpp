@@ -21,6 +21,10 @@ template <> struct TopicOf<msg::RelativePose> {
   static dds::Topic& get(Topics& t) { return t.relative_pose(); }
   static constexpr const char* profile = profile::relative_pose_reader;
 };
+template <> struct TopicOf<msg::AbsolutePose> {
+  static dds::Topic& get(Topics& t) { return t.absolute_pose(); }
+  static constexpr const char* profile = profile::absolute_pose_reader;
+};
 template <> struct TopicOf<msg::Beacon> {
   static dds::Topic& get(Topics& t) { return t.beacon(); }
   static constexpr const char* profile = profile::beacon_reader;
@@ -100,6 +104,7 @@ int Subscription<Msg>::matched_writers() const {
 }
 
 template class Subscription<msg::RelativePose>;
+template class Subscription<msg::AbsolutePose>;
 template class Subscription<msg::Beacon>;
 template class Subscription<msg::PhotodiodeSample>;
 template class Subscription<msg::GroundTruth>;

@@ -68,6 +68,7 @@ Topics::Topics(dds::DomainParticipant& participant) : participant_(participant) 
       {kRelativePoseTopic, dds::TypeSupport(new CheckedType<msg::RelativePosePubSubType>())},
       {kGroundTruthTopic, dds::TypeSupport(new CheckedType<msg::GroundTruthPubSubType>())},
       {kStationInfoTopic, dds::TypeSupport(new CheckedType<msg::StationInfoPubSubType>())},
+      {kAbsolutePoseTopic, dds::TypeSupport(new CheckedType<msg::AbsolutePosePubSubType>())},
   };
   try {
     for (int i = 0; i < kTopicCount; ++i) {

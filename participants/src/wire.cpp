@@ -120,4 +120,18 @@ msg::RelativePose to_msg(const RelativePoseEstimate& p) {
   return m;
 }
 
+msg::AbsolutePose to_msg(const AbsolutePoseEstimate& p) {
+  msg::AbsolutePose m;
+  m.station_id(p.station_id);
+  m.time_s(p.time_s);
+  m.east_m(p.position.x());
+  m.north_m(p.position.y());
+  m.covariance({p.covariance(0, 0), p.covariance(0, 1), p.covariance(1, 0), p.covariance(1, 1)});
+  m.covariance_available(true);
+  m.method(p.method);
+  m.lights_used(static_cast<std::uint32_t>(p.lights_used));
+  m.status(p.status);
+  return m;
+}
+
 }  // namespace v2vlp::participants

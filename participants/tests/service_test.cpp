@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "fixed_lights_scene.hpp"
 #include "rotation_scenario.hpp"
 #include "test_domain.hpp"
 #include "v2vlp/participants/localization_service.hpp"
@@ -161,6 +162,50 @@ TEST_F(ServiceTest, PublishesCorrectRelativePosesFromBeaconsAndSamplesOverDds) {
     EXPECT_NEAR(p.range_m(), truth.position_body.norm(), kPoseTolerance);
   }
   EXPECT_GT(ok, 50);
+}
+
+// With a light map, the service locates its own vehicle from the lights overhead and publishes
+// "v2vlp/absolute_pose"; those samples do not reach the frame matcher.
+TEST_F(ServiceTest, PublishesTheVehiclesOwnPositionFromTheFixedLightsOfItsMap) {
+  OwnedParticipant vehicle_side(domain()), service_side(domain());
+  PhotodiodePublisher samples(vehicle_side.get());
+  std::mutex mutex;
+  std::vector<msg::AbsolutePose> received;
+  AbsolutePoseSubscription fixes(vehicle_side.get(), [&](const msg::AbsolutePose& p) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(p);
+  });
+  const auto lights = test::grid_of_lights();
+  LocalizationServiceOptions options;
+  options.fixed_lights = lights;
+  options.estimators = {"two_sample"};  // this ego has a roof photodiode only: nothing for the window
+  LocalizationService service(service_side.get(), test::ego_with_roof(), options);
+  ASSERT_TRUE(wait_until([&] { return samples.matched_readers() >= 1 && service.matched_photodiode_writers() >= 1 &&
+                                      fixes.matched_writers() >= 1; },
+                         kMatchTimeout));
+  // Driving diagonally across the bay at 5 m/s, 100 readings per second.
+  constexpr int kInstants = 60;
+  auto where = [](int k) { return Eigen::Vector2d(1.0 + 0.05 * k, 2.0 + 0.05 * k); };
+  for (int k = 0; k < kInstants; ++k) {
+    for (const auto& r : test::readings_at(where(k), 0.01 * k, lights)) samples.publish(r);
+    std::this_thread::sleep_for(1ms);  // paced like a sensor, for the best-effort reader's history
+  }
+  // The last instant stays open until a later reading closes it.
+  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(mutex); return received.size() >= kInstants - 1; },
+                         kMatchTimeout))
+      << "fixes published " << service.stats().absolute_poses_published;
+  const ServiceStats st = service.stats();
+  EXPECT_EQ(st.fixed_lights.fixes, static_cast<std::uint64_t>(kInstants - 1));
+  EXPECT_EQ(st.input.samples_received, 0u) << "light samples are not the frame matcher's";
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& p : received) {
+    EXPECT_EQ(p.station_id(), test::kEgo);
+    EXPECT_EQ(std::string(p.method()), "fixed_lights");
+    EXPECT_EQ(std::string(p.status()), "ok");
+    EXPECT_TRUE(p.covariance_available());
+    const int k = static_cast<int>(std::lround(p.time_s() / 0.01));
+    EXPECT_LT((Eigen::Vector2d(p.east_m(), p.north_m()) - where(k)).norm(), kPoseTolerance) << "instant " << k;
+  }
 }
 
 // A vehicle that leaves: its beacon instance is disposed, and a reader sees that at once.

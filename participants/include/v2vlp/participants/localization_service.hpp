@@ -3,7 +3,9 @@
 // subscribes to every station's beacons (the neighbours' and this vehicle's own, for its heading)
 // and to this vehicle's photodiode samples, matches them (FrameMatcher), feeds the estimator
 // (PoseEstimator; by default the two-sample solvers and the windowed estimator side by side) and
-// publishes "v2vlp/relative_pose".
+// publishes "v2vlp/relative_pose". Given a map of fixed lights (tunnel, garage, street lights)
+// and a vehicle with a roof photodiode, it also locates the vehicle itself from the lights it
+// sees (FixedLightTracker) and publishes "v2vlp/absolute_pose".
 //
 //   auto* participant = DomainParticipantFactory::get_instance()->create_participant(...);  // the app's
 //   v2vlp::participants::load_profiles();                     // the v2vlp QoS profiles
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "v2vlp/participants/estimator.hpp"
+#include "v2vlp/participants/fixed_light_tracker.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
 #include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/publishers.hpp"
@@ -49,6 +52,11 @@ struct LocalizationServiceOptions {
   std::string beacon_reader_profile = profile::beacon_reader;
   std::string photodiode_reader_profile = profile::photodiode_reader;
   std::string relative_pose_writer_profile = profile::relative_pose_writer;
+  // Fixed lights with known positions: their samples (tx_station_id a light's id) go to a
+  // FixedLightTracker when the vehicle has a roof detector, not to the frame matcher. Empty: off.
+  std::vector<FixedLight> fixed_lights;
+  FixedLightTrackerOptions fixed_light;
+  std::string absolute_pose_writer_profile = profile::absolute_pose_writer;
   // Subscribe to this vehicle's photodiode samples only, through a content filter
   // ("rx_station_id = <ego>", rx_station_filter.hpp), so that other vehicles' samples need not
   // reach this reader.
@@ -61,6 +69,8 @@ struct ServiceStats {
   EstimatorStats estimator;
   std::uint64_t poses_published = 0;
   std::uint64_t publish_failures = 0;
+  FixedLightStats fixed_lights;           // zero without a light map
+  std::uint64_t absolute_poses_published = 0;
 };
 
 class LocalizationService {
@@ -83,6 +93,7 @@ class LocalizationService {
   void handle_beacon(const BeaconData& beacon);
   void handle_sample(const PhotodiodeData& sample);
   void publish(const std::vector<MatchedSample>& matched);
+  void publish(const AbsolutePoseEstimate& fix);
   void release() noexcept;
 
   std::uint32_t station_id_;
@@ -90,11 +101,12 @@ class LocalizationService {
   mutable std::mutex mutex_;  // the readers' listeners run on DDS threads
   FrameMatcher matcher_;
   std::unique_ptr<PoseEstimator> estimator_;
+  std::unique_ptr<FixedLightTracker> lights_;  // with a light map and a roof detector
   ServiceStats counters_;
 
   std::shared_ptr<Topics> topics_;
   eprosima::fastdds::dds::DomainParticipant& participant_;
-  std::unique_ptr<detail::WriterEndpoint> pose_writer_;
+  std::unique_ptr<detail::WriterEndpoint> pose_writer_, absolute_writer_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
   std::unique_ptr<Listener> beacon_listener_, sample_listener_;

@@ -20,6 +20,8 @@ inline constexpr const char* ground_truth_writer = "v2vlp_ground_truth_writer";
 inline constexpr const char* ground_truth_reader = "v2vlp_ground_truth_reader";
 inline constexpr const char* station_info_writer = "v2vlp_station_info_writer";
 inline constexpr const char* station_info_reader = "v2vlp_station_info_reader";
+inline constexpr const char* absolute_pose_writer = "v2vlp_absolute_pose_writer";
+inline constexpr const char* absolute_pose_reader = "v2vlp_absolute_pose_reader";
 }  // namespace profile
 
 inline constexpr const char* kProfilesFileName = "v2vlp_profiles.xml";

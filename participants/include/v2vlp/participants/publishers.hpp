@@ -26,7 +26,7 @@ namespace detail {
 // A Publisher + DataWriter on one of the v2vlp topics.
 class WriterEndpoint {
  public:
-  enum class Kind { beacon, photodiode, relative_pose, ground_truth, station_info };
+  enum class Kind { beacon, photodiode, relative_pose, ground_truth, station_info, absolute_pose };
   WriterEndpoint(eprosima::fastdds::dds::DomainParticipant& participant, Kind kind, const std::string& profile);
   ~WriterEndpoint();
   WriterEndpoint(const WriterEndpoint&) = delete;

@@ -53,6 +53,7 @@ class Subscription {
 };
 
 using RelativePoseSubscription = Subscription<msg::RelativePose>;
+using AbsolutePoseSubscription = Subscription<msg::AbsolutePose>;
 using BeaconSubscription = Subscription<msg::Beacon>;
 using PhotodiodeSubscription = Subscription<msg::PhotodiodeSample>;
 using GroundTruthSubscription = Subscription<msg::GroundTruth>;

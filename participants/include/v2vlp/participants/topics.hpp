@@ -20,6 +20,7 @@ inline constexpr const char* kPhotodiodeTopic = "v2vlp/photodiode";
 inline constexpr const char* kRelativePoseTopic = "v2vlp/relative_pose";
 inline constexpr const char* kGroundTruthTopic = "v2vlp/ground_truth";
 inline constexpr const char* kStationInfoTopic = "v2vlp/station_info";
+inline constexpr const char* kAbsolutePoseTopic = "v2vlp/absolute_pose";
 
 // Registers the v2vlp TypeObjects with Fast DDS once per process (thread-safe). Call it before
 // creating a DomainParticipant that will carry v2vlp topics; Topics::attach calls it too.
@@ -37,6 +38,7 @@ class Topics {
   eprosima::fastdds::dds::Topic& relative_pose() const { return *topics_[2].topic; }
   eprosima::fastdds::dds::Topic& ground_truth() const { return *topics_[3].topic; }
   eprosima::fastdds::dds::Topic& station_info() const { return *topics_[4].topic; }
+  eprosima::fastdds::dds::Topic& absolute_pose() const { return *topics_[5].topic; }
 
   ~Topics();
   Topics(const Topics&) = delete;
@@ -52,7 +54,7 @@ class Topics {
     bool registered_type = false;
   };
   eprosima::fastdds::dds::DomainParticipant& participant_;
-  static constexpr int kTopicCount = 5;
+  static constexpr int kTopicCount = 6;
   Entry topics_[kTopicCount];
   bool registered_filter_ = false;  // the rx station filter class (rx_station_filter.hpp)
 };

@@ -108,6 +108,9 @@ struct WindowPoseEstimatorOptions {
   // Cramer-Rao bound at the true pose and whether the chosen candidate is the true one.
   std::function<void(const WindowFitReport&)> on_fit;
 
+  // The receivers weight their readings with the background they see (by day 15x the night's).
+  void use_daylight_background() { receiver_noise.background_current_a = ShotThermalParams::day().background_current_a; }
+
   static ShotThermalParams default_receiver_noise() {
     ShotThermalParams p = ShotThermalParams::night();
     p.responsivity_a_per_w = 0.5;

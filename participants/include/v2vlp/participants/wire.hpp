@@ -5,6 +5,7 @@
 
 #include "v2vlp_types.h"
 #include "v2vlp/participants/estimator.hpp"
+#include "v2vlp/participants/fixed_light_tracker.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
 #include "v2vlp/participants/publishers.hpp"
 
@@ -16,6 +17,7 @@ msg::PhotodiodeSample to_msg(const PhotodiodeData& sample);
 PhotodiodeData from_msg(const msg::PhotodiodeSample& sample);
 // Fills range and bearing from the position; covariance_available from the estimate.
 msg::RelativePose to_msg(const RelativePoseEstimate& pose);
+msg::AbsolutePose to_msg(const AbsolutePoseEstimate& pose);
 msg::GroundTruth to_msg(const GroundTruthData& truth);
 msg::StationInfo to_msg(const StationInfoData& info);
 
