@@ -13,6 +13,7 @@
 #include "dds_options.hpp"
 #include "demo_support.hpp"
 #include "options.hpp"
+#include "v2vlp/io/light_map.hpp"
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp/sim_bridge/csv_sink.hpp"
@@ -32,7 +33,7 @@ double positive(const po::variables_map& vm, const char* name) {
 }
 
 int run_bridge(int argc, char** argv) {
-  std::string scenario, traci, fleet, csv_out;
+  std::string scenario, traci, fleet, csv_out, lights_file;
   int traci_order = 1, connect_retries = 10;
   v2vlp::app::DdsOptions dds_options;
   long seed = 1;
@@ -62,6 +63,9 @@ int run_bridge(int argc, char** argv) {
       ("realtime", po::value<double>()->default_value(0.0), "simulated seconds per wall second (0: as fast as possible)")
       ("duration", po::value<double>(), "simulated seconds to run (default: the scenario's end)")
       ("csv-out", po::value(&csv_out), "write the replay CSVs into this directory")
+      ("lights", po::value(&lights_file),
+       "map of fixed lights (tunnel, garage: scenarios/tunnel/tunnel.lights.json) that the cars' roof "
+       "photodiodes see; their samples carry the light's id as tx_station_id")
       ("no-dds", "do not publish over DDS (with --csv-out)");
   v2vlp::app::add_dds_options(opts, dds_options);
   po::variables_map vm;
@@ -82,6 +86,7 @@ int run_bridge(int argc, char** argv) {
   config.optics.lighting = vm.count("day") ? sb::Lighting::day : sb::Lighting::night;
   config.optics.attenuation_db_per_m = attenuation;
   config.seed = static_cast<std::uint64_t>(seed);
+  if (!lights_file.empty()) config.fixed_lights = v2vlp::io::read_light_map_file(lights_file).lights;
   config.validate();
 
   std::unique_ptr<sb::TrafficSimulation> traffic;

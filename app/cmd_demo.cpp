@@ -28,6 +28,7 @@
 #include "v2vlp/evaluation/evaluate.hpp"
 #include "v2vlp/evaluation/report.hpp"
 #include "v2vlp/evaluation/targets.hpp"
+#include "v2vlp/io/light_map.hpp"
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/topics.hpp"
@@ -46,7 +47,7 @@ namespace sb = v2vlp::sim_bridge;
 namespace ev = v2vlp::evaluation;
 using v2vlp::app::g_stop_requested;
 
-const std::vector<std::string> kScenarios = {"urban", "highway", "roundabout"};
+const std::vector<std::string> kScenarios = {"urban", "highway", "roundabout", "tunnel"};
 
 // Poses still in flight after the bridge's last step: DDS delivers within the process in well
 // under this idle time; `kDrainLimit` bounds a localizer that keeps publishing.
@@ -73,6 +74,7 @@ std::string find_scenarios_dir(const std::string& given) {
 
 struct RunSpec {
   std::string scenario, fleet, sumocfg, dir;
+  std::string lights;  // <scenario>/<scenario>.lights.json when the scenario has fixed lights, else ""
   int domain = 0;
 };
 
@@ -104,6 +106,7 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   config.fleet = sb::parse_fleet_kind(spec.fleet);
   config.optics.lighting = settings.lighting;
   config.seed = static_cast<std::uint64_t>(settings.seed);
+  if (!spec.lights.empty()) config.fixed_lights = v2vlp::io::read_light_map_file(spec.lights).lights;
 
   // Sinks before the bridge, so that the bridge goes first; the participant outlives them all.
   v2vlp::app::CountingSink counts;
@@ -121,9 +124,12 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
     ++log_lines;
   };
   service_options.window.on_fit = [&diagnostics](const vp::WindowFitReport& r) { diagnostics.on_fit(r); };
-  // The receivers weight their readings with the background they see (by day 15x the night's).
-  if (settings.lighting == sb::Lighting::day)
-    service_options.window.receiver_noise.background_current_a = v2vlp::ShotThermalParams::day().background_current_a;
+  if (settings.lighting == sb::Lighting::day) service_options.window.use_daylight_background();
+  service_options.fixed_light.receiver_noise = service_options.window.receiver_noise;
+  service_options.fixed_lights = config.fixed_lights;
+  // The vehicles' own positions from the fixed lights, when the scenario has them.
+  std::optional<v2vlp::app::FixCsvRecorder> fixes;
+  if (!spec.lights.empty()) fixes.emplace(participant.get(), staged.staged("fixes.csv"));
   v2vlp::app::LocalizerPerVehicle localizers(participant.get(), service_options);
   sb::CsvSink csv(staged.staging());
   v2vlp::app::LinksCsvSink links(staged.staged("links.csv"));
@@ -144,9 +150,11 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   const auto result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
   diagnostics.close();
   recorder.drain(kDrainIdle, kDrainLimit);
+  if (fixes) fixes->drain(kDrainIdle, kDrainLimit);
   const vp::ServiceStats stats = localizers.totals();
   localizers.clear();
   recorder.finish();
+  if (fixes) fixes->finish();
   {
     std::lock_guard<std::mutex> lock(log_mutex);
     log_file.close();
@@ -166,6 +174,7 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
             << result.wall_s << " s: " << out.vehicles << " vehicles, " << out.samples << " photodiode samples ("
             << stats.input.samples_matched << " matched by the localizers), " << out.poses << " relative poses, "
             << links.rows() << " link instants";
+  if (fixes) std::cerr << ", " << fixes->rows() << " fixes from the fixed lights";
   if (log_lines) std::cerr << ", " << log_lines << " localizer messages in localizer.log";
   if (dds.rejected().total()) std::cerr << ", " << dds.rejected().total() << " refused by DDS";
   std::cerr << std::endl;
@@ -192,7 +201,7 @@ std::vector<RunSpec> run_children(const std::vector<RunSpec>& specs, const std::
   // Longest runs first, so that the last one to end is not a long one started late: highway
   // platoons keep many links in view, and three faces per end triple the readings.
   const auto cost = [](const RunSpec& r) {
-    const int scenario = r.scenario == "highway" ? 4 : r.scenario == "roundabout" ? 2 : 1;
+    const int scenario = r.scenario == "highway" ? 4 : r.scenario == "roundabout" || r.scenario == "tunnel" ? 2 : 1;
     return scenario * (r.fleet == "multiface" ? 3 : 1);
   };
   std::vector<std::size_t> order(specs.size());
@@ -260,15 +269,16 @@ int run_demo(int argc, char** argv) {
       "v2vlp/relative_pose, and a recorder writes the answers. Then the evaluation compares them\n"
       "with the ground truth.\n\n"
       "Writes OUT/<scenario>/<fleet>/: poses.csv (as `v2vlp record`), truth.csv, links.csv, the\n"
-      "replay files (beacons.csv, photodiode.csv, stations.csv, fleet.json, gnss.csv), localizer.log\n"
+      "replay files (beacons.csv, photodiode.csv, stations.csv, fleet.json, gnss.csv), localizer.log,\n"
+      "fixes.csv where the scenario has fixed lights (tunnel: the cars' own positions from them)\n"
       "and the plots; and OUT/report.json, OUT/report.md over all runs. Prints the report's tables,\n"
       "the plots, and per run why fits published nothing (poor fit, uncertain, ...).\n"
-      "Defaults: three scenarios x two fleets, the scenarios' full 60 s of traffic each (about six\n"
+      "Defaults: four scenarios x two fleets, the scenarios' full 60 s of traffic each (about eight\n"
       "minutes on two cores; --duration 15 for a quick look).\n"
       "Runs go --jobs at a time in child processes (embedded SUMO is one simulation per process).\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")
-      ("scenario", po::value(&scenario)->default_value(scenario), "urban | highway | roundabout | all")
+      ("scenario", po::value(&scenario)->default_value(scenario), "urban | highway | roundabout | tunnel | all")
       ("fleet", po::value(&fleet)->default_value(fleet), "single | multiface | both")
       ("duration", po::value(&settings.duration_s)->default_value(settings.duration_s),
        "simulated seconds per run (at most the scenario's end)")
@@ -298,7 +308,7 @@ int run_demo(int argc, char** argv) {
   } else if (std::find(kScenarios.begin(), kScenarios.end(), scenario) != kScenarios.end()) {
     scenarios = {scenario};
   } else {
-    throw std::invalid_argument("--scenario must be urban, highway, roundabout or all, not '" + scenario + "'");
+    throw std::invalid_argument("--scenario must be urban, highway, roundabout, tunnel or all, not '" + scenario + "'");
   }
   std::vector<std::string> fleets;
   if (fleet == "both") {
@@ -321,6 +331,7 @@ int run_demo(int argc, char** argv) {
       spec.fleet = f;
       spec.sumocfg = dir + "/" + s + "/" + s + ".sumocfg";
       spec.dir = out + "/" + s + "/" + f;
+      if (fs::is_regular_file(dir + "/" + s + "/" + s + ".lights.json")) spec.lights = dir + "/" + s + "/" + s + ".lights.json";
       spec.domain = v2vlp::app::demo_domain_id(static_cast<int>(specs.size()));
       specs.push_back(spec);
     }

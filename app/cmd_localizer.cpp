@@ -11,6 +11,7 @@
 #include "dds_options.hpp"
 #include "options.hpp"
 #include "v2vlp/io/fleet.hpp"
+#include "v2vlp/io/light_map.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/localization_service.hpp"
 #include "v2vlp/participants/participant.hpp"
@@ -30,13 +31,18 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
      << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << "; window fits "
      << s.estimator.fits << ", ambiguous " << s.estimator.ambiguous << ", poor fit " << s.estimator.poor_fit << ", uncertain " << s.estimator.uncertain
      << ", not converged " << s.estimator.not_converged << ", too few readings " << s.estimator.too_few_readings << ")";
+  const auto& f = s.fixed_lights;
+  if (f.instants)
+    os << ", fixed-light fixes " << s.absolute_poses_published << "/" << f.instants << " (degenerate " << f.degenerate
+       << ", uncertain " << f.uncertain << ", not converged " << f.not_converged << ", late " << f.late
+       << ", invalid " << f.invalid << ")";
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r)
     if (s.input.rejected[r]) os << ", " << vp::to_string(static_cast<vp::RejectReason>(r)) << " " << s.input.rejected[r];
   os << "\n";
 }
 
 int run_localizer(int argc, char** argv) {
-  std::string fleet_file;
+  std::string fleet_file, lights_file;
   std::uint32_t station_id = 0;
   v2vlp::app::DdsOptions dds;
   double stats_interval = 0.0, min_rotation_deg = 0.0, max_gap = 0.0;
@@ -45,7 +51,9 @@ int run_localizer(int argc, char** argv) {
   po::options_description opts(
       "v2vlp localizer --fleet FLEET.json --station-id ID [options]\n"
       "Runs vehicle ID's localization service: subscribes to v2vlp/beacon and to this vehicle's\n"
-      "v2vlp/photodiode samples, publishes v2vlp/relative_pose, until SIGINT or SIGTERM.\n\nOptions");
+      "v2vlp/photodiode samples, publishes v2vlp/relative_pose, until SIGINT or SIGTERM. With --lights\n"
+      "and a roof photodiode in the fleet file, it also locates the vehicle itself from the fixed lights\n"
+      "it sees and publishes v2vlp/absolute_pose.\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")
       ("fleet", po::value(&fleet_file)->required(), "FLEET.json: this vehicle's photodiodes")
@@ -58,13 +66,15 @@ int run_localizer(int argc, char** argv) {
       ("max-beacon-gap", po::value(&max_gap)->default_value(options.matcher.max_beacon_gap_s),
        "widest beacon bracket interpolated across [s]")
       ("stats-interval", po::value(&stats_interval)->default_value(0.0), "print the counters every S seconds (0: at exit only)")
+      ("lights", po::value(&lights_file), "map of fixed lights (JSON, as `v2vlp bridge --lights`)")
       ("day", "weight the readings with the daylight background current (740 uA; default: night, 51 uA)");
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
   options.matcher.max_beacon_gap_s = max_gap;
-  if (vm.count("day")) options.window.receiver_noise.background_current_a = v2vlp::ShotThermalParams::day().background_current_a;
+  if (vm.count("day")) options.window.use_daylight_background();
+  options.fixed_light.receiver_noise = options.window.receiver_noise;
   options.estimators.clear();
   for (std::size_t begin = 0; begin <= estimators.size();) {
     const std::size_t end = std::min(estimators.find(',', begin), estimators.size());
@@ -78,6 +88,12 @@ int run_localizer(int argc, char** argv) {
   const auto fleet = v2vlp::io::read_fleet_file(fleet_file);
   const v2vlp::VehicleConfig* ego = fleet.find(station_id);
   if (!ego) throw std::invalid_argument("--station-id " + std::to_string(station_id) + ": not in " + fleet_file);
+  if (!lights_file.empty()) {
+    options.fixed_lights = v2vlp::io::read_light_map_file(lights_file).lights;
+    if (!ego->roof)
+      std::cerr << "v2vlp localizer " << station_id << ": no roof photodiode in " << fleet_file
+                << ": the fixed lights of " << lights_file << " are not used\n";
+  }
 
   std::signal(SIGINT, on_localizer_signal);
   std::signal(SIGTERM, on_localizer_signal);

@@ -7,10 +7,12 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "command.hpp"
 #include "dds_options.hpp"
+#include "fixes_csv.hpp"
 #include "options.hpp"
 #include "v2vlp/io/csv.hpp"
 #include "v2vlp/participants/participant.hpp"
@@ -28,16 +30,19 @@ constexpr const char* kHeader =
     "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status";
 
 int run_record(int argc, char** argv) {
-  std::string out_file;
+  std::string out_file, fixes_file;
   v2vlp::app::DdsOptions dds;
   po::options_description opts(
       "v2vlp record --out FILE.csv [options]\n"
       "Writes every v2vlp/relative_pose sample received as one CSV row:\n"
       "  " + std::string(kHeader) + "\n"
-      "until SIGINT/SIGTERM or --until-idle.\n\nOptions");
+      "until SIGINT/SIGTERM or --until-idle. With --fixes, also every v2vlp/absolute_pose (a vehicle's\n"
+      "own position from fixed lights) into a second file:\n"
+      "  " + std::string(v2vlp::app::kFixesCsvHeader) + "\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")
       ("out", po::value(&out_file)->required(), "the CSV file to write")
+      ("fixes", po::value(&fixes_file), "also write the absolute poses (fixes.csv) to this file")
       ("until-idle", po::value<double>(), "exit after this many seconds without a sample (counted from the start) [s]");
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
@@ -51,6 +56,12 @@ int run_record(int argc, char** argv) {
   std::ofstream out(out_file);
   if (!out) throw std::runtime_error("cannot write " + out_file);
   out << kHeader << "\n" << std::flush;
+  std::ofstream fixes_out;
+  if (!fixes_file.empty()) {
+    fixes_out.open(fixes_file);
+    if (!fixes_out) throw std::runtime_error("cannot write " + fixes_file);
+    fixes_out << v2vlp::app::kFixesCsvHeader << "\n" << std::flush;
+  }
 
   std::signal(SIGINT, on_record_signal);
   std::signal(SIGTERM, on_record_signal);
@@ -58,7 +69,7 @@ int run_record(int argc, char** argv) {
   using clock = std::chrono::steady_clock;
   std::mutex mutex;  // the callback runs on a DDS thread
   auto last_sample = clock::now();
-  std::uint64_t rows = 0;
+  std::uint64_t rows = 0, fix_rows = 0;
   vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
   {
     using v2vlp::io::format_double;
@@ -71,15 +82,27 @@ int run_record(int argc, char** argv) {
       ++rows;
       last_sample = clock::now();
     });
+    std::optional<vp::AbsolutePoseSubscription> fixes;
+    if (fixes_out.is_open())
+      fixes.emplace(participant.get(), [&](const v2vlp::msg::AbsolutePose& p) {
+        const std::string row = v2vlp::app::fixes_csv_row(p);
+        std::lock_guard<std::mutex> lock(mutex);
+        fixes_out << row << '\n';
+        ++fix_rows;
+        last_sample = clock::now();
+      });
     while (!g_stop) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       std::lock_guard<std::mutex> lock(mutex);
       out.flush();  // a killed recorder keeps what it received
+      if (fixes_out.is_open()) fixes_out.flush();
       if (until_idle && clock::now() - last_sample > std::chrono::duration<double>(*until_idle)) break;
     }
   }
   out.flush();
-  std::cerr << "v2vlp record: " << rows << " relative poses written to " << out_file << "\n";
+  std::cerr << "v2vlp record: " << rows << " relative poses written to " << out_file;
+  if (fixes_out.is_open()) std::cerr << ", " << fix_rows << " absolute poses to " << fixes_file;
+  std::cerr << "\n";
   return out ? 0 : 1;
 }
 

@@ -66,12 +66,65 @@ void LinksCsvSink::on_photodiode_sample(const sb::PhotodiodeSample& s) {
     time_s_ = s.time_s;
     pairs_at_time_.clear();
   }
+  // A fixed light is no neighbour: its readings are the roof photodiode's (fixes.csv).
+  if (s.tx_station_id >= kFirstInfrastructureStationId) return;
   if (!pairs_at_time_.insert({s.rx_station_id, s.tx_station_id}).second) return;
   out_ << format_double(s.time_s) << ',' << s.rx_station_id << ',' << s.tx_station_id << '\n';
   ++rows_;
 }
 
 void LinksCsvSink::finish() {
+  out_.flush();
+  const bool ok = static_cast<bool>(out_);
+  out_.close();
+  if (!ok) throw std::runtime_error("write error on " + path_);
+}
+
+namespace {
+// Returns once `last` (guarded by mutex) is `idle` old, or after `limit`: DDS delivers on its
+// own threads, so the last samples may arrive after the bridge's last step.
+void drain_until_idle(std::mutex& mutex, const std::chrono::steady_clock::time_point& last,
+                      std::chrono::milliseconds idle, std::chrono::milliseconds limit) {
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < limit) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (std::chrono::steady_clock::now() - last >= idle) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+}  // namespace
+
+// --- FixCsvRecorder ---
+
+FixCsvRecorder::FixCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path)
+    : path_(path), out_(path), last_(std::chrono::steady_clock::now()) {
+  if (!out_) throw std::runtime_error("cannot write " + path_);
+  out_ << kFixesCsvHeader << '\n';
+  subscription_ = std::make_unique<vp::AbsolutePoseSubscription>(participant, [this](const msg::AbsolutePose& p) {
+    const std::string row = fixes_csv_row(p);
+    std::lock_guard<std::mutex> lock(mutex_);
+    out_ << row << '\n';
+    ++rows_;
+    last_ = std::chrono::steady_clock::now();
+  });
+}
+
+FixCsvRecorder::~FixCsvRecorder() { subscription_.reset(); }
+
+void FixCsvRecorder::drain(std::chrono::milliseconds idle, std::chrono::milliseconds limit) {
+  drain_until_idle(mutex_, last_, idle, limit);
+}
+
+std::uint64_t FixCsvRecorder::rows() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rows_;
+}
+
+void FixCsvRecorder::finish() {
+  subscription_.reset();
+  std::lock_guard<std::mutex> lock(mutex_);
   out_.flush();
   const bool ok = static_cast<bool>(out_);
   out_.close();
@@ -233,14 +286,7 @@ PoseCsvRecorder::PoseCsvRecorder(eprosima::fastdds::dds::DomainParticipant& part
 PoseCsvRecorder::~PoseCsvRecorder() { subscription_.reset(); }
 
 void PoseCsvRecorder::drain(std::chrono::milliseconds idle, std::chrono::milliseconds limit) {
-  const auto start = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - start < limit) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (std::chrono::steady_clock::now() - last_ >= idle) return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  drain_until_idle(mutex_, last_, idle, limit);
 }
 
 void PoseCsvRecorder::finish() {
@@ -300,6 +346,8 @@ void add_stats(vp::ServiceStats& sum, const vp::ServiceStats& s) {
   sum.estimator += s.estimator;
   sum.poses_published += s.poses_published;
   sum.publish_failures += s.publish_failures;
+  sum.fixed_lights += s.fixed_lights;
+  sum.absolute_poses_published += s.absolute_poses_published;
 }
 }  // namespace
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <utility>
 
+#include "fixes_csv.hpp"
 #include "v2vlp/participants/localization_service.hpp"
 #include "v2vlp/participants/subscribers.hpp"
 #include "v2vlp/sim_bridge/bridge.hpp"
@@ -154,6 +155,24 @@ class PoseCsvRecorder {
   std::uint64_t rows_ = 0;
   std::chrono::steady_clock::time_point last_;
   std::unique_ptr<participants::RelativePoseSubscription> subscription_;
+};
+
+// Writes every v2vlp/absolute_pose sample the participant receives to fixes.csv (fixes_csv.hpp).
+class FixCsvRecorder {
+ public:
+  FixCsvRecorder(eprosima::fastdds::dds::DomainParticipant& participant, const std::string& path);  // throws naming the file
+  ~FixCsvRecorder();
+  void finish();  // ends the subscription, flushes and closes; throws naming the file on error
+  std::uint64_t rows() const;
+  void drain(std::chrono::milliseconds idle, std::chrono::milliseconds limit);  // as PoseCsvRecorder's
+
+ private:
+  std::string path_;
+  mutable std::mutex mutex_;
+  std::ofstream out_;
+  std::uint64_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_;
+  std::unique_ptr<participants::AbsolutePoseSubscription> subscription_;
 };
 
 // One LocalizationService per vehicle on the network, on one shared participant: created when
