@@ -18,7 +18,10 @@ ctest --test-dir "$here/build" --output-on-failure -j "$jobs" --timeout 600
 if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # Benchmarks are not tests; the sanitizer build skips them.
   # RelWithDebInfo: the sanitizers catch the same faults, and the statistical tests stay fast.
-  CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF
+  # -g1 (line tables only): the sanitizers' reports still name file and line, and the build
+  # skips the full debug information, a good part of its compile time.
+  CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
   echo "== tests (ASan + UBSan) =="
   # Not run under the sanitizers (the plain pass above runs them), because each repeats code
   # that shorter tests already run under the sanitizers:
@@ -36,11 +39,17 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   #    process start-up can break.
   #  - package.find_package_consumer: installs and compiles a consumer: CMake packaging, which
   #    does not depend on the sanitizer flags.
+  #  - WindowPoseEstimator.WithNightShotNoise..., .AQueueWithNoisyOdometry..., .AQueueKeepsItsTrueRange...:
+  #    statistics over many windows (a minute each under the sanitizers); the other
+  #    WindowPoseEstimator and WindowEstimator tests run the same code on fewer windows.
   skip='^(WindowNoisy\.EmpiricalCovarianceMatchesReportedCovarianceAndTheBound'
   skip+='|TwoSampleSolverOptions\.DefaultScanFindsTheSameRootsAsAFineScan'
   skip+='|PipelineTest\.ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining'
   skip+='|PipelineTest\.AKilledLocalizerResumesPublishingAfterARestart'
-  skip+='|package\.find_package_consumer)$'
+  skip+='|package\.find_package_consumer'
+  skip+='|WindowPoseEstimator\.WithNightShotNoiseTheWindowErrorIsConsistentWithItsReportedCovariance'
+  skip+='|WindowPoseEstimator\.AQueueWithNoisyOdometryIsPublishedWhenTheBeaconsDeclareTheirDisplacementNoise'
+  skip+='|WindowPoseEstimator\.AQueueKeepsItsTrueRangeAfterAGlitchDespiteTheNearerMirror)$'
   [ -z "${V2VLP_SANITIZE_ALL:-}" ] || skip='^$'
   # new_delete_type_mismatch=0: Debian's Fast DDS 2.9 deletes some of its own objects through a
   # base of another size (RTPSWriter, StatisticsReaderImpl) whenever a DataWriter or DataReader
