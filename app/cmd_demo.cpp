@@ -362,6 +362,10 @@ int run_demo(int argc, char** argv) {
     files.truth_path = spec.dir + "/truth.csv";
     files.links_path = spec.dir + "/links.csv";
     files.gnss_path = spec.dir + "/gnss.csv";  // the gnss_diff baseline
+    if (!spec.lights.empty()) {  // the cars' own positions from the scenario's fixed lights
+      files.fixes_path = spec.dir + "/fixes.csv";
+      files.lights_path = spec.lights;
+    }
     files.plot_dir = spec.scenario + "/" + spec.fleet;
     done.push_back(files);
   }

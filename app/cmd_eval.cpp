@@ -36,6 +36,14 @@ Inputs (columns found by name):
              link instants (at most 10 per second) the neighbour's fix minus the ego's, both
              interpolated in time, rotated into the ego's body frame with the ego's TRUE
              heading from truth.csv (the baseline gets the heading for free)
+  fixes.csv  time_s,station_id,east_m,north_m,cov_ee,cov_en,cov_nn,method,lights_used,status:
+             each vehicle's own world position from the fixed lights its roof photodiode sees
+             (the demo writes it; method fixed_lights). Its error is the distance between the
+             fix and the vehicle's true centre at the fix's time; coverage is the share of
+             truth instants with a fix of that vehicle within --coverage-window
+  lights     the light map (JSON: lights with light_id, x_m, y_m, z_m, ...): the fixes'
+             active zone is its lights' horizontal bounding box (where a roof photodiode sees
+             lights on both sides); without it the fixes have no active zone
 
 Per method: count (poses with a position that matched the truth), coverage, median, p95 and
 RMSE of the error, error versus true range (bins), share of ambiguous outputs, and when the
@@ -46,18 +54,20 @@ a second table per run). Percentiles interpolate linearly between order statisti
 default). A pose without truth for either vehicle at its time is counted as unmatched, not
 evaluated.
 
-Writes into --out: report.json, report.md, error_cdf.png, error_vs_range.png, top_view.png
-(and plot_data/ with the plotted data and the gnuplot script). Prints the table and the paths.
+Writes into --out: report.json, report.md, error_cdf.png, error_vs_range.png, top_view.png,
+with --fixes also fix_error_cdf.png (all fixes against the active zone), and plot_data/ with
+the plotted data and the gnuplot script. Prints the table and the paths.
 
 A malformed row gets one line on stderr naming file, line and field; the rest is evaluated.
 Exit status: 0 all rows valid, 1 some row rejected, 2 an input cannot be read (missing file,
-malformed header, required column missing), an output cannot be written, or a bad option.
+malformed header, required column missing, a malformed light map), an output cannot be
+written, or a bad option.
 )";
 
 }  // namespace
 
 static int run_eval(int argc, char** argv) {
-  std::string poses, truth, links, gnss, scenario = "scenario", fleet = "fleet", out = "eval";
+  std::string poses, truth, links, gnss, fixes, lights, scenario = "scenario", fleet = "fleet", out = "eval";
   long long ego = -1;
   ev::Options options;
   po::options_description opts("Options");
@@ -67,6 +77,8 @@ static int run_eval(int argc, char** argv) {
       ("truth", po::value(&truth), "truth.csv (required)")
       ("links", po::value(&links), "links.csv (optional: coverage)")
       ("gnss", po::value(&gnss), "gnss.csv (optional, needs --links: the gnss_diff baseline)")
+      ("fixes", po::value(&fixes), "fixes.csv (optional: each vehicle's own position from the fixed lights)")
+      ("lights", po::value(&lights), "light map JSON (optional: the fixes' active zone, its lights' bounding box)")
       ("scenario", po::value(&scenario)->default_value(scenario), "scenario name in the report")
       ("fleet-name", po::value(&fleet)->default_value(fleet), "fleet name in the report")
       ("out", po::value(&out)->default_value(out), "output directory (created if needed)")
@@ -112,6 +124,8 @@ static int run_eval(int argc, char** argv) {
   files.truth_path = truth;
   if (!links.empty()) files.links_path = links;
   if (!gnss.empty()) files.gnss_path = gnss;
+  if (!fixes.empty()) files.fixes_path = fixes;
+  if (!lights.empty()) files.lights_path = lights;
   if (vm.count("ego")) files.top_view_ego = static_cast<std::uint32_t>(ego);
 
   ev::Report report;

@@ -74,6 +74,23 @@ SubsetStats subset_stats(const std::vector<const MatchedPose*>& poses) {
   return s;
 }
 
+// e^T C^-1 e for a positive-definite covariance; nullopt otherwise (a singular one says "no
+// information", not "exact").
+std::optional<double> nees_of(const Eigen::Vector2d& e, double xx, double xy, double yy) {
+  Eigen::Matrix2d c;
+  c << xx, xy, xy, yy;
+  const Eigen::LLT<Eigen::Matrix2d> llt(c);
+  if (llt.info() != Eigen::Success || !(c.determinant() > 0.0)) return std::nullopt;
+  return e.dot(llt.solve(e));
+}
+
+// Whether `sorted` holds a time within +-window of t: the first at or after t, or the one before.
+bool has_time_within(const std::vector<double>& sorted, double t, double window) {
+  const auto after = std::lower_bound(sorted.begin(), sorted.end(), t);
+  if (after != sorted.end() && *after - t <= window) return true;
+  return after != sorted.begin() && t - *(after - 1) <= window;
+}
+
 // Link instants are multiples of the 10 ms sample period read back from six decimals: a
 // spacing this close to gnss_diff_period_s counts as the period.
 constexpr double kThinningSlackS = 1e-9;
@@ -143,6 +160,21 @@ void Options::validate() const {
   require_positive(gnss_diff_period_s, "gnss_diff_period_s");
 }
 
+LightsZone lights_zone(const io::LightMap& lights) {
+  if (lights.lights.empty())
+    throw std::invalid_argument("light map " + lights.source + ": lights: empty (the fixes' active zone is their bounding box)");
+  LightsZone z;
+  z.min_east_m = z.max_east_m = lights.lights.front().position.x();
+  z.min_north_m = z.max_north_m = lights.lights.front().position.y();
+  for (const FixedLight& l : lights.lights) {
+    z.min_east_m = std::min(z.min_east_m, l.position.x());
+    z.max_east_m = std::max(z.max_east_m, l.position.x());
+    z.min_north_m = std::min(z.min_north_m, l.position.y());
+    z.max_north_m = std::max(z.max_north_m, l.position.y());
+  }
+  return z;
+}
+
 RunInput load_run(const RunFiles& files) {
   RunInput in;
   in.scenario = files.scenario;
@@ -151,6 +183,14 @@ RunInput load_run(const RunFiles& files) {
   in.truth = read_truth_file(files.truth_path);
   if (files.links_path) in.links = read_links_file(*files.links_path);
   if (files.gnss_path) in.gnss = read_gnss_file(*files.gnss_path);
+  if (files.fixes_path) in.fixes = read_fixes_file(*files.fixes_path);
+  if (files.lights_path) {
+    try {
+      in.lights = io::read_light_map_file(*files.lights_path);
+    } catch (const io::LightMapError& e) {
+      throw InputError(e.what());  // callers handle one kind of unreadable input
+    }
+  }
   in.plot_dir = files.plot_dir;
   in.top_view_ego = files.top_view_ego;
   return in;
@@ -202,6 +242,23 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
     with_gnss.insert(with_gnss.end(), g.begin(), g.end());
   }
   const std::vector<PoseRow>& pose_rows = run.gnss ? with_gnss : run.poses.rows;
+  if (run.fixes) {
+    out.fixes_source = run.fixes->source;
+    out.fix_rows = run.fixes->rows.size();
+    for (const auto& e : run.fixes->errors) out.rejected.push_back(e);
+    std::set<std::string> pose_methods;
+    for (const PoseRow& p : pose_rows) pose_methods.insert(p.method);
+    if (run.gnss) pose_methods.insert("gnss_diff");
+    for (const FixRow& f : run.fixes->rows)
+      if (pose_methods.count(f.method))
+        throw std::invalid_argument(run_name + ": " + run.fixes->source + ":" + std::to_string(f.line) + ": method '" +
+                                    f.method + "' is also a relative-pose method: one source per method");
+  }
+  if (run.lights) {
+    out.lights_source = run.lights->source;
+    out.light_count = run.lights->lights.size();
+    out.lights_zone = lights_zone(*run.lights);
+  }
   const double zone_half_width = options.active_zone_half_width_m();
   const auto in_zone = [&](const Eigen::Vector2d& rel) {
     return rel.norm() <= options.active_zone_range_m && std::abs(rel.y()) <= zone_half_width;
@@ -265,16 +322,61 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
       mp.estimate = Eigen::Vector2d(p.x_forward_m, p.y_left_m);
       const Eigen::Vector2d e = mp.estimate - mp.truth;
       mp.error_m = e.norm();
-      if (p.cov_xx) {
-        Eigen::Matrix2d c;
-        c << *p.cov_xx, *p.cov_xy, *p.cov_xy, *p.cov_yy;
-        const Eigen::LLT<Eigen::Matrix2d> llt(c);
-        // Only a positive-definite covariance has a NEES; a singular one says "no information".
-        if (llt.info() == Eigen::Success && c.determinant() > 0.0) mp.nees = e.dot(llt.solve(e));
-      }
+      if (p.cov_xx) mp.nees = nees_of(e, *p.cov_xx, *p.cov_xy, *p.cov_yy);
     }
     out.matched.push_back(std::move(mp));
   }
+  // The fixes: each station's own position against its truth (see evaluate.hpp).
+  std::map<std::string, std::map<std::uint32_t, std::vector<double>>> fix_times;  // method -> station -> times
+  if (run.fixes) {
+    for (const FixRow& f : run.fixes->rows) {
+      auto [it, fresh] = methods.try_emplace(f.method);
+      if (fresh) {
+        it->second.method = f.method;
+        it->second.absolute = true;
+      }
+      MethodResult& m = it->second;
+      ++m.rows;
+      fix_times[f.method][f.station].push_back(f.time_s);
+      const auto t = truth.at(f.station, f.time_s);
+      if (t.status != TruthTrajectories::Status::ok) {
+        ++m.unmatched;
+        if (t.status == TruthTrajectories::Status::outside_span) ++out.unmatched_outside_span;
+        else if (t.status == TruthTrajectories::Status::in_gap) ++out.unmatched_in_gap;
+        else ++out.unmatched_unknown_station;
+        continue;
+      }
+      MatchedPose mp;
+      mp.time_s = f.time_s;
+      mp.ego = f.station;
+      mp.neighbour = 0;
+      mp.method = f.method;
+      mp.status = f.status;
+      mp.absolute = true;
+      mp.has_position = true;
+      mp.estimate = Eigen::Vector2d(f.east_m, f.north_m);
+      mp.truth = t.pose.position;
+      const Eigen::Vector2d e = mp.estimate - mp.truth;
+      mp.error_m = e.norm();
+      mp.in_active_zone = out.lights_zone && out.lights_zone->contains(mp.truth);
+      if (f.cov_ee) mp.nees = nees_of(e, *f.cov_ee, *f.cov_en, *f.cov_nn);
+      out.matched.push_back(std::move(mp));
+    }
+    for (auto& [name, per_station] : fix_times) {
+      (void)name;
+      for (auto& [station, times] : per_station) {
+        (void)station;
+        std::sort(times.begin(), times.end());
+      }
+    }
+    out.truth_instants = run.truth.rows.size();
+    if (out.lights_zone)
+      out.lights_zone_truth_instants = static_cast<std::size_t>(
+          std::count_if(run.truth.rows.begin(), run.truth.rows.end(), [&](const TruthRow& r) {
+            return out.lights_zone->contains(Eigen::Vector2d(r.east_m, r.north_m));
+          }));
+  }
+
   for (auto& [name, per_pair] : pose_times) {
     (void)name;
     for (auto& [pair, times] : per_pair) {
@@ -302,10 +404,44 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   }
 
   double max_range = 0.0;
-  for (const auto& mp : out.matched) max_range = std::max(max_range, mp.true_range_m);
+  for (const auto& mp : out.matched)
+    if (!mp.absolute) max_range = std::max(max_range, mp.true_range_m);
   const auto n_bins = static_cast<std::size_t>(std::floor(max_range / options.range_bin_m)) + 1;
 
   for (auto& [name, m] : methods) {
+    if (m.absolute) {
+      // A fix method: all and the lights' zone; coverage over the truth instants.
+      std::vector<const MatchedPose*> all, zone;
+      for (const auto& mp : out.matched) {
+        if (mp.method != name) continue;
+        all.push_back(&mp);
+        if (mp.in_active_zone) zone.push_back(&mp);
+      }
+      m.all = subset_stats(all);
+      std::size_t ambiguous = 0;
+      for (const FixRow& f : run.fixes->rows)
+        if (f.method == name && f.status == "ambiguous") ++ambiguous;
+      m.all.outputs = m.rows;
+      m.all.ambiguous_share = share(ambiguous, m.rows);
+      m.active_zone = subset_stats(zone);
+      const auto& per_station = fix_times[name];
+      std::size_t covered = 0, covered_zone = 0;
+      for (const TruthRow& r : run.truth.rows) {
+        const auto it = per_station.find(r.station);
+        if (it == per_station.end() || !has_time_within(it->second, r.time_s, options.coverage_window_s)) continue;
+        ++covered;
+        if (out.lights_zone && out.lights_zone->contains(Eigen::Vector2d(r.east_m, r.north_m))) ++covered_zone;
+      }
+      m.all.truth_instants = *out.truth_instants;
+      m.all.covered_truth_instants = covered;
+      m.all.coverage = share(covered, *out.truth_instants);
+      if (out.lights_zone_truth_instants) {
+        m.active_zone.truth_instants = *out.lights_zone_truth_instants;
+        m.active_zone.covered_truth_instants = covered_zone;
+        m.active_zone.coverage = share(covered_zone, *out.lights_zone_truth_instants);
+      }
+      continue;
+    }
     std::vector<const MatchedPose*> all, zone, near;
     std::vector<std::vector<double>> bin_errors(n_bins);
     for (const auto& mp : out.matched) {
@@ -337,12 +473,7 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
       for (const LinkInstant& l : links) {
         const auto it = per_pair.find({l.ego, l.neighbour});
         if (it == per_pair.end()) continue;
-        const auto& times = it->second;
-        // The nearest pose time to the link instant: the first at or after it, or the one before.
-        const auto after = std::lower_bound(times.begin(), times.end(), l.time_s);
-        bool hit = after != times.end() && *after - l.time_s <= options.coverage_window_s;
-        if (!hit && after != times.begin()) hit = l.time_s - *(after - 1) <= options.coverage_window_s;
-        if (hit) {
+        if (has_time_within(it->second, l.time_s, options.coverage_window_s)) {
           ++covered;
           if (l.in_zone) ++covered_zone;
           if (l.near) ++covered_near;
@@ -366,11 +497,11 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   });
 
   if (!out.top_view_ego) {
-    // Chosen by the recorded poses: gnss_diff has an output at nearly every link instant and
+    // Chosen by the recorded relative poses (a fix is no pose in an ego frame): gnss_diff has an output at nearly every link instant and
     // would pick the ego with the most links instead. It decides only when it is all there is.
     std::map<std::uint32_t, std::size_t> per_ego, per_ego_gnss;
     for (const auto& mp : out.matched)
-      if (mp.has_position) ++(mp.method == "gnss_diff" ? per_ego_gnss : per_ego)[mp.ego];
+      if (mp.has_position && !mp.absolute) ++(mp.method == "gnss_diff" ? per_ego_gnss : per_ego)[mp.ego];
     if (per_ego.empty()) per_ego = per_ego_gnss;
     std::size_t best = 0;
     for (const auto& [ego, n] : per_ego)

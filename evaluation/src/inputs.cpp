@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "v2vlp/io/csv.hpp"
@@ -204,6 +205,50 @@ Table<GnssRow> read_gnss(std::istream& in, const std::string& source) {
   return t;
 }
 
+Table<FixRow> read_fixes(std::istream& in, const std::string& source) {
+  CsvReader r = open_reader(in, source);
+  const std::size_t c_time = require(r, "time_s"), c_station = require(r, "station_id"),
+                    c_east = require(r, "east_m"), c_north = require(r, "north_m"), c_method = require(r, "method"),
+                    c_status = require(r, "status");
+  const auto c_cee = r.column("cov_ee"), c_cen = r.column("cov_en"), c_cnn = r.column("cov_nn");
+  const auto c_used = r.column("lights_used");
+  Table<FixRow> t;
+  t.source = source;
+  std::map<std::tuple<std::uint32_t, double, std::string>, std::size_t> seen;  // (station, time, method) -> line
+  read_rows(r, t, [&](const CsvRow& row) {
+    FixRow f;
+    f.line = row.line;
+    f.time_s = r.finite(row, c_time);
+    f.station = static_cast<std::uint32_t>(r.integer(row, c_station, 0, kMaxStation));
+    // A published fix always has a position: nan or empty here is a bad row, not "no fix".
+    f.east_m = r.finite(row, c_east);
+    f.north_m = r.finite(row, c_north);
+    f.method = required_text(r, row, c_method);
+    f.status = required_text(r, row, c_status);
+    if (c_cee || c_cen || c_cnn) {
+      const auto ee = number_or_absent(r, row, c_cee), en = number_or_absent(r, row, c_cen),
+                 nn = number_or_absent(r, row, c_cnn);
+      if (ee || en || nn) {
+        if (!ee || !en || !nn) r.fail(row, !ee ? *c_cee : !en ? *c_cen : *c_cnn, "missing while another cov_ field is given");
+        if (*ee < 0.0) r.fail(row, *c_cee, "negative variance");
+        if (*nn < 0.0) r.fail(row, *c_cnn, "negative variance");
+        if (*ee * *nn - *en * *en < -kCovarianceDeterminantTolerance * *ee * *nn)
+          r.fail(row, *c_cen, "covariance not positive semi-definite (cov_en^2 > cov_ee*cov_nn)");
+        f.cov_ee = ee;
+        f.cov_en = en;
+        f.cov_nn = nn;
+      }
+    }
+    if (c_used && !r.empty(row, *c_used))
+      f.lights_used = static_cast<std::uint32_t>(r.integer(row, *c_used, 0, kMaxStation));
+    const auto [it, fresh] = seen.emplace(std::make_tuple(f.station, f.time_s, f.method), f.line);
+    if (!fresh)
+      r.fail(row, c_time, "duplicate of line " + std::to_string(it->second) + " (same station_id, time_s and method)");
+    return f;
+  });
+  return t;
+}
+
 Table<PoseRow> read_poses_file(const std::string& path) {
   return read_file(path, [](std::istream& in, const std::string& s) { return read_poses(in, s); });
 }
@@ -215,6 +260,10 @@ Table<LinkRow> read_links_file(const std::string& path) {
 }
 Table<GnssRow> read_gnss_file(const std::string& path) {
   return read_file(path, [](std::istream& in, const std::string& s) { return read_gnss(in, s); });
+}
+
+Table<FixRow> read_fixes_file(const std::string& path) {
+  return read_file(path, [](std::istream& in, const std::string& s) { return read_fixes(in, s); });
 }
 
 }  // namespace v2vlp::evaluation

@@ -74,6 +74,21 @@ void write_data(const fs::path& p, const std::string& text) {
   if (!f) throw std::runtime_error(p.string() + ": cannot write");
 }
 
+// A CDF's data file: sorted errors (at most kMaxCdfPoints, the last always kept) against the
+// share at or below; `floored` is set when an error was drawn at kLogFloorM.
+std::string cdf_data(std::vector<double> e, bool& floored) {
+  std::sort(e.begin(), e.end());
+  std::ostringstream d;
+  d << "# error_m share_of_poses_at_or_below\n";
+  const std::size_t n = e.size(), step = std::max<std::size_t>(1, n / kMaxCdfPoints);
+  for (std::size_t k = 0; k < n; k += step) {
+    floored = floored || e[k] < kLogFloorM;
+    d << fmt(std::max(e[k], kLogFloorM)) << ' ' << fmt(static_cast<double>(k + 1) / static_cast<double>(n)) << '\n';
+  }
+  if (n > 0 && (n - 1) % step != 0) d << fmt(std::max(e.back(), kLogFloorM)) << " 1\n";
+  return d.str();
+}
+
 }  // namespace
 
 std::string gnuplot_png_terminal() {
@@ -94,10 +109,10 @@ PlotFiles write_plots(const RunResult& run, const Options& options, const std::s
   if (ec) throw std::runtime_error(data.string() + ": cannot create directory: " + ec.message());
   const std::string label = run.scenario + " / " + run.fleet;
 
-  // Per method: positioned, truth-matched poses.
-  std::map<std::string, std::vector<const MatchedPose*>> by_method;
+  // Per method: positioned, truth-matched relative poses (the fixes have a plot of their own).
+  std::map<std::string, std::vector<const MatchedPose*>> by_method, fixes_by_method;
   for (const auto& mp : run.matched)
-    if (mp.has_position) by_method[mp.method].push_back(&mp);
+    if (mp.has_position) (mp.absolute ? fixes_by_method : by_method)[mp.method].push_back(&mp);
   std::vector<std::string> methods;  // report order
   for (const auto& m : run.methods)
     if (by_method.count(m.method)) methods.push_back(m.method);
@@ -114,17 +129,9 @@ PlotFiles write_plots(const RunResult& run, const Options& options, const std::s
   for (std::size_t i = 0; i < methods.size(); ++i) {
     std::vector<double> e;
     for (const MatchedPose* p : by_method[methods[i]]) e.push_back(p->error_m);
-    std::sort(e.begin(), e.end());
-    std::ostringstream d;
-    d << "# error_m share_of_poses_at_or_below\n";
-    const std::size_t n = e.size(), step = std::max<std::size_t>(1, n / kMaxCdfPoints);
-    for (std::size_t k = 0; k < n; k += step) {
-      floored = floored || e[k] < kLogFloorM;
-      d << fmt(std::max(e[k], kLogFloorM)) << ' ' << fmt(static_cast<double>(k + 1) / static_cast<double>(n)) << '\n';
-    }
-    if ((n - 1) % step != 0) d << fmt(std::max(e.back(), kLogFloorM)) << " 1\n";
+    const std::size_t n = e.size();
     const std::string file = "cdf_" + std::to_string(i) + ".dat";
-    write_data(data / file, d.str());
+    write_data(data / file, cdf_data(std::move(e), floored));
     cdf_plots.push_back(quoted("plot_data/" + file) + " using 1:2 with steps lw 2 title " +
                         quoted(methods[i] + " (n = " + std::to_string(n) + ")"));
   }
@@ -180,6 +187,52 @@ PlotFiles write_plots(const RunResult& run, const Options& options, const std::s
     gp << "\n";
   }
   gp << "unset label 1\nunset logscale\nset autoscale\n";
+
+  // 2b. With fixes.csv: the fixes' error CDF (seed 001's figure), all fixes against those whose
+  // true position is in the lights' active zone, per fix method.
+  const bool with_fixes = !run.fixes_source.empty();
+  if (with_fixes) {
+    std::vector<std::string> fix_plots;
+    floored = false;
+    std::size_t i = 0;
+    for (const auto& m : run.methods) {
+      if (!m.absolute) continue;
+      const auto it = fixes_by_method.find(m.method);
+      std::vector<double> all, zone;
+      if (it != fixes_by_method.end())
+        for (const MatchedPose* p : it->second) {
+          all.push_back(p->error_m);
+          if (p->in_active_zone) zone.push_back(p->error_m);
+        }
+      const std::string lc = " lc " + std::to_string(i + 1);
+      for (const bool in_zone : {false, true}) {
+        std::vector<double>& e = in_zone ? zone : all;
+        if (e.empty()) continue;
+        const std::size_t n = e.size();
+        const std::string file = "fix_cdf_" + std::to_string(i) + (in_zone ? "_zone" : "_all") + ".dat";
+        write_data(data / file, cdf_data(std::move(e), floored));
+        fix_plots.push_back(quoted("plot_data/" + file) + " using 1:2 with steps lw 2" + (in_zone ? "" : " dt 2") + lc +
+                            " title " + quoted(m.method + (in_zone ? " active zone" : " all fixes") + " (n = " +
+                                               std::to_string(n) + ")"));
+      }
+      ++i;
+    }
+    gp << "\nset output 'fix_error_cdf.png'\n"
+       << "set title " << quoted(label + ": cumulative distribution of the fixes' position error") << "\n"
+       << "set logscale x\nset format x '%g'\n"
+       << "set xlabel " << quoted(std::string("fix to true centre [m] (log scale)") +
+                                  (floored ? "; below 0.1 mm drawn at 0.1 mm" : "")) << "\n"
+       << "set ylabel 'share of fixes with error <= x'\nset yrange [0:1]\n"
+       // Two curves of one method: the key fits inside, where a CDF leaves room (bottom right).
+       << "set key inside right bottom box opaque\n";
+    if (fix_plots.empty()) gp << "set label 1 'no matched fixes' at graph 0.5,0.5 center\nplot [1e-3:1] NaN notitle\n";
+    else {
+      gp << "plot ";
+      for (std::size_t k = 0; k < fix_plots.size(); ++k) gp << (k ? ", \\\n     " : "") << fix_plots[k];
+      gp << "\n";
+    }
+    gp << "unset label 1\nunset logscale\nset autoscale\nset key outside right top box opaque\n";
+  }
 
   // 3. Top view of one ego: truth and estimates in its body frame, x forward up, y left to the
   // left. Estimates are dots, the least accurate method first so that the best stays visible;
@@ -263,7 +316,9 @@ PlotFiles write_plots(const RunResult& run, const Options& options, const std::s
     out.warnings.push_back("gnuplot failed (exit " + std::to_string(rc) + "), see " + log.string());
     return out;
   }
-  for (const char* png : {"error_cdf.png", "error_vs_range.png", "top_view.png"}) {
+  std::vector<std::string> pngs = {"error_cdf.png", "error_vs_range.png", "top_view.png"};
+  if (with_fixes) pngs.push_back("fix_error_cdf.png");
+  for (const std::string& png : pngs) {
     const fs::path p = base / png;
     if (fs::exists(p) && fs::file_size(p) > 0) out.pngs.push_back(p.string());
     else out.warnings.push_back(p.string() + ": gnuplot wrote no image, see " + log.string());

@@ -44,6 +44,10 @@ Json stats_json(const SubsetStats& s, bool with_counts) {
   if (with_counts) j["outputs"] = s.outputs;
   j["link_instants"] = count(s.link_instants);
   j["covered_link_instants"] = count(s.covered_link_instants);
+  if (s.truth_instants || s.covered_truth_instants) {  // fix methods only: their coverage's counts
+    j["truth_instants"] = count(s.truth_instants);
+    j["covered_truth_instants"] = count(s.covered_truth_instants);
+  }
   return j;
 }
 
@@ -52,6 +56,7 @@ Json method_json(const MethodResult& m) {
   j["outputs"] = m.rows;
   j["without_position"] = m.without_position;
   j["unmatched"] = m.unmatched;
+  j["kind"] = m.absolute ? "absolute_fix" : "relative_pose";  // fixes.csv or poses.csv (gnss_diff: relative)
   Json bins = Json::array();
   for (const RangeBin& b : m.by_range) {
     Json jb;
@@ -63,9 +68,9 @@ Json method_json(const MethodResult& m) {
     jb["rmse_m"] = number(b.errors.rmse_m);
     bins.push_back(std::move(jb));
   }
-  j["error_vs_range"] = std::move(bins);
+  j["error_vs_range"] = std::move(bins);  // a fix method: [] (no range)
   j["active_zone"] = stats_json(m.active_zone, true);
-  j["near"] = stats_json(m.near, true);
+  j["near"] = m.absolute ? Json(nullptr) : stats_json(m.near, true);  // a fix has no neighbour
   return j;
 }
 
@@ -94,6 +99,23 @@ Json inputs_json(const RunResult& r) {
   j["near_link_instants"] = count(r.near_link_instants);
   j["link_instants_without_truth"] = r.links_source.empty() ? Json(nullptr) : Json(r.link_instants_without_truth);
   j["top_view_ego"] = r.top_view_ego ? Json(*r.top_view_ego) : Json(nullptr);
+  const bool fixes = !r.fixes_source.empty(), lights = !r.lights_source.empty();
+  j["fixes"] = fixes ? Json(r.fixes_source) : Json(nullptr);
+  j["fix_rows"] = fixes ? Json(r.fix_rows) : Json(nullptr);
+  j["lights"] = lights ? Json(r.lights_source) : Json(nullptr);
+  j["light_count"] = lights ? Json(r.light_count) : Json(nullptr);
+  if (r.lights_zone) {
+    Json z;
+    z["min_east_m"] = number(r.lights_zone->min_east_m);
+    z["max_east_m"] = number(r.lights_zone->max_east_m);
+    z["min_north_m"] = number(r.lights_zone->min_north_m);
+    z["max_north_m"] = number(r.lights_zone->max_north_m);
+    j["lights_zone"] = std::move(z);
+  } else {
+    j["lights_zone"] = nullptr;
+  }
+  j["truth_instants"] = count(r.truth_instants);
+  j["lights_zone_truth_instants"] = count(r.lights_zone_truth_instants);
   return j;
 }
 
@@ -103,6 +125,19 @@ constexpr const char* kGnssDiffDefinition =
     "neighbour's simulated GNSS fix minus the ego's (each interpolated linearly in time to the instant), rotated "
     "into the ego's body frame with the ego's TRUE heading from truth.csv, so this baseline gets the heading for "
     "free; an instant without a fix of either vehicle gives no output";
+
+// The fixed-light fixes, in report.json's definitions and report.md's method description.
+constexpr const char* kFixedLightsDefinition =
+    "each vehicle's own world position from the fixed lights its roof photodiode sees (the methods of fixes.csv), "
+    "not a relative pose; error = distance between the fix and the station's true centre interpolated from "
+    "truth.csv at the fix's time; near and error_vs_range do not apply";
+constexpr const char* kFixedLightsZoneDefinition =
+    "the true centre inside the horizontal bounding box of the light map's lights (min/max x and y, edges "
+    "included; inputs.lights_zone), after seed 001: where a roof photodiode sees lights on both sides, excluding "
+    "the approaches where it sees lights on one side only; no zone without a light map";
+constexpr const char* kFixedLightsCoverageDefinition =
+    "share of truth instants (rows of truth.csv) with a fix of that station within +-coverage_window_s; in "
+    "active_zone over the truth instants inside the lights' zone";
 
 Json definitions_json(const Options& o) {
   Json d;
@@ -131,6 +166,10 @@ Json definitions_json(const Options& o) {
   d["candidate_correct_share"] = "share of outputs with candidate_correct = 1";
   d["nees_mean"] = "mean of e^T C^-1 e over poses with a positive-definite covariance (2 when consistent)";
   d["gnss_diff"] = kGnssDiffDefinition;
+  d["fixed_lights"] = kFixedLightsDefinition;
+  d["active_zone_fixed_lights"] = kFixedLightsZoneDefinition;
+  d["coverage_fixed_lights"] = kFixedLightsCoverageDefinition;
+  d["nees_mean_fixed_lights"] = "for fix methods: e = fix - true centre in ENU, C from cov_ee, cov_en, cov_nn";
   return d;
 }
 
@@ -235,6 +274,7 @@ std::string near_table_markdown(const RunResult& r, const Options& o) {
      << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | CRLB [m] | error/CRLB | candidate correct |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const MethodResult& m : r.methods) {
+    if (m.absolute) continue;  // a fix has no neighbour, so no near slice
     const SubsetStats& n = m.near;
     md << "| " << m.method << " | " << n.errors.count << " | " << cell(n.coverage, 3) << " | "
        << cell(n.errors.median_m, 3) << " | " << cell(n.errors.p95_m, 3) << " | " << cell(n.errors.rmse_m, 3) << " | "
@@ -276,6 +316,12 @@ std::string report_markdown(const Report& report, const std::vector<TargetsCheck
   if (gnss)
     md << "\nMethod gnss_diff: " << kGnssDiffDefinition << " (gnss_diff_period_s = " << o.gnss_diff_period_s
        << " s).\n";
+  bool fixes = false;
+  for (const RunResult& r : report.runs) fixes = fixes || !r.fixes_source.empty();
+  if (fixes)
+    md << "\nMethod fixed_lights: " << kFixedLightsDefinition << ". Its coverage: share of truth instants with a fix "
+       << "of that vehicle within ±" << o.coverage_window_s << " s. Its active zone: " << kFixedLightsZoneDefinition
+       << ".\n";
   for (const RunResult& r : report.runs) {
     md << "\n## " << r.scenario << " / " << r.fleet << "\n\n" << run_table_markdown(r);
     md << "\n" << near_table_markdown(r, o);
@@ -288,6 +334,17 @@ std::string report_markdown(const Report& report, const std::vector<TargetsCheck
     md << "; " << r.rejected.size() << " rows rejected; " << r.unmatched() << " poses without truth ("
        << r.unmatched_outside_span << " outside its span, " << r.unmatched_in_gap << " in gaps, "
        << r.unmatched_unknown_station << " unknown station, " << r.unmatched_self << " neighbour = ego).\n";
+    if (!r.fixes_source.empty()) {
+      md << "\nFixes: " << r.fix_rows << " rows (" << r.fixes_source << ")";
+      if (r.lights_zone)
+        md << "; " << r.light_count << " lights (" << r.lights_source << "), zone east " << cell(r.lights_zone->min_east_m, 1)
+           << " .. " << cell(r.lights_zone->max_east_m, 1) << " m, north " << cell(r.lights_zone->min_north_m, 1)
+           << " .. " << cell(r.lights_zone->max_north_m, 1) << " m, " << *r.lights_zone_truth_instants << " of "
+           << *r.truth_instants << " truth instants inside";
+      else
+        md << "; no light map, so no active zone";
+      md << ". The poses without truth above include the fixes without truth.\n";
+    }
   }
   if (targets) {
     md << "\n## Targets (issue 6)\n\n"

@@ -6,6 +6,7 @@ add_executable(v2vlp_evaluation_tests
   recompute_test.cpp
   gnss_diff_test.cpp
   targets_test.cpp
+  fixed_lights_eval_test.cpp
 )
 target_link_libraries(v2vlp_evaluation_tests PRIVATE v2vlp::evaluation v2vlp::io nlohmann_json::nlohmann_json
   GTest::gtest_main v2vlp::warnings)

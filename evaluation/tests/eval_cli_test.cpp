@@ -98,10 +98,45 @@ TEST(EvalCli, AddsTheGnssDiffBaselineFromGnssCsvAndNeedsLinksForIt) {
   EXPECT_NE(missing.err.find("absent.csv: cannot open"), std::string::npos) << missing.err;
 }
 
+TEST(EvalCli, AddsTheFixedLightsMethodFromFixesCsvAndItsZoneFromTheLightMap) {
+  Files f;
+  // Station 2 at (2, 12.5) m at 0.5 s, fixed 0.5 m off (0.3, 0.4); station 1 at the origin at
+  // 1 s, 0.1 m off; the third row is malformed. The lights' box (-1 .. 3, 0 .. 20 m) holds both.
+  const std::string fixes = f.dir.write("fixes.csv",
+                                        "time_s,station_id,east_m,north_m,cov_ee,cov_en,cov_nn,method,lights_used,status\n"
+                                        "0.5,2,2.3,12.9,0.01,0,0.01,fixed_lights,4,ok\n"
+                                        "1,1,0,-0.1,0.01,0,0.01,fixed_lights,4,ok\n"
+                                        "1.5,2,nan,17.5,0.01,0,0.01,fixed_lights,4,ok\n");
+  const std::string lights = f.dir.write(
+      "box.lights.json",
+      "{\"lights\":[{\"light_id\":2147483648,\"x_m\":-1,\"y_m\":0,\"z_m\":5,\"power_w\":10,\"half_power_angle_deg\":60},"
+      "{\"light_id\":2147483649,\"x_m\":3,\"y_m\":20,\"z_m\":5,\"power_w\":10,\"half_power_angle_deg\":60}]}");
+  const std::string out = f.dir.path("out");
+  const auto r = run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--fixes", fixes, "--lights", lights,
+                          "--scenario", "known", "--fleet-name", "single", "--out", out, "--no-plots"});
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find(fixes + ":4: field 'east_m'"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("| window | 13 |"), std::string::npos) << r.out;             // unchanged beside it
+  EXPECT_NE(r.out.find("| fixed_lights | 2 | "), std::string::npos) << r.out;
+  std::ifstream in(out + "/report.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& m = j["scenarios"]["known"]["single"]["methods"]["fixed_lights"];
+  EXPECT_NEAR(m["median_m"].get<double>(), 0.3, 1e-12);  // errors 0.1 and 0.5, each off by ulps of 12.9 m (2e-15 m)
+  EXPECT_EQ(m["active_zone"]["count"].get<int>(), 2);
+  EXPECT_EQ(j["scenarios"]["known"]["single"]["inputs"]["lights"].get<std::string>(), lights);
+
+  const auto bad_map = run_cli({"eval", "--poses", f.poses, "--truth", f.truth, "--fixes", fixes, "--lights",
+                                f.dir.path("absent.lights.json"), "--out", out, "--no-plots"});
+  EXPECT_EQ(bad_map.exit_status, 2);
+  EXPECT_NE(bad_map.err.find("absent.lights.json: cannot open"), std::string::npos) << bad_map.err;
+}
+
 TEST(EvalCli, HelpDescribesTheInputsAndExitStatus) {
   const auto r = run_cli({"eval", "--help"});
   EXPECT_EQ(r.exit_status, 0);
   EXPECT_NE(r.out.find("time_s,station_id,east_m,north_m,heading_deg"), std::string::npos);
+  EXPECT_NE(r.out.find("--fixes"), std::string::npos);
+  EXPECT_NE(r.out.find("--lights"), std::string::npos);
   EXPECT_NE(r.out.find("Exit status"), std::string::npos);
 }
 

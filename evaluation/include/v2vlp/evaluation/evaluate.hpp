@@ -35,6 +35,20 @@
 //    heading from truth.csv: this baseline gets the heading for free. An instant without a fix
 //    of either vehicle gives no output (it lowers the coverage). Its error, coverage and every
 //    statistic are then computed as for any method in poses.csv.
+//  - fixed_lights (only with fixes.csv): each vehicle's own world position from the fixed
+//    lights its roof photodiode sees, not a relative pose. Its error is the distance between
+//    the fix and the station's TRUE centre interpolated from truth.csv at the fix's time (a fix
+//    without truth there is unmatched, counted with the poses'). Every method of fixes.csv is
+//    evaluated this way (MethodResult::absolute); near and error versus range do not apply.
+//  - active zone of the fixed lights (after seed 001: where a roof photodiode sees lights on
+//    both sides, excluding the approaches where it sees lights on one side only): the true
+//    centre inside the light map's horizontal bounding box (min/max x and y of its lights),
+//    edges included. Decided from the truth; without a light map there is no zone (empty
+//    statistics, null coverage).
+//  - coverage of a fix method: share of truth instants (rows of truth.csv: station, time)
+//    with a fix of that station within +-coverage_window_s; over all truth instants, and in
+//    the active zone over those whose true centre lies in the lights' zone. nees_mean from the
+//    cov_ columns as for poses, e = fix - true centre in ENU.
 //  - percentiles: see statistics.hpp (linear interpolation between order statistics).
 
 #include <cstddef>
@@ -48,6 +62,7 @@
 #include "v2vlp/evaluation/inputs.hpp"
 #include "v2vlp/evaluation/statistics.hpp"
 #include "v2vlp/evaluation/truth.hpp"
+#include "v2vlp/io/light_map.hpp"
 
 namespace v2vlp::evaluation {
 
@@ -79,6 +94,8 @@ struct RunInput {
   Table<TruthRow> truth;
   std::optional<Table<LinkRow>> links;
   std::optional<Table<GnssRow>> gnss;         // adds the gnss_diff method; needs links
+  std::optional<Table<FixRow>> fixes;         // adds the fixed_lights method (absolute fixes)
+  std::optional<io::LightMap> lights;         // the fixes' active zone: its lights' bounding box
   std::string plot_dir;                      // relative to the output directory; "" = the directory itself
   std::optional<std::uint32_t> top_view_ego;  // default: the ego with the most matched poses (gnss_diff
                                               // only when no other method has one)
@@ -92,19 +109,25 @@ struct RunFiles {
   std::string truth_path;
   std::optional<std::string> links_path;
   std::optional<std::string> gnss_path;
+  std::optional<std::string> fixes_path;   // fixes.csv
+  std::optional<std::string> lights_path;  // the light map (JSON, io/light_map.hpp)
   std::string plot_dir;
   std::optional<std::uint32_t> top_view_ego;
 };
+// A light map that cannot be read is an InputError too (its message names the JSON path).
 RunInput load_run(const RunFiles& files);
 
-// One pose joined with the truth (only truth-matched rows are kept).
+// One pose joined with the truth (only truth-matched rows are kept). A fix of fixes.csv is
+// one too, with absolute = true: ego = the fixed station, neighbour = 0, estimate and truth
+// in world ENU, in_active_zone = inside the lights' zone, true_range_m = 0, near = false.
 struct MatchedPose {
   double time_s = 0.0;
   std::uint32_t ego = 0, neighbour = 0;
   std::string method, status;
+  bool absolute = false;  // a fix of the station's own world position, not a relative pose
   bool has_position = false;
-  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  // ego body frame [m]
-  Eigen::Vector2d truth = Eigen::Vector2d::Zero();     // ego body frame [m]
+  Eigen::Vector2d estimate = Eigen::Vector2d::Zero();  // ego body frame [m] (absolute: ENU)
+  Eigen::Vector2d truth = Eigen::Vector2d::Zero();     // ego body frame [m] (absolute: ENU)
   double error_m = 0.0;                                // valid when has_position
   double true_range_m = 0.0;
   bool in_active_zone = false;
@@ -118,6 +141,8 @@ struct SubsetStats {
   std::size_t outputs = 0;  // outputs of the method in the subset, with or without a position
   ErrorStats errors;        // over positioned, truth-matched poses
   std::optional<std::size_t> link_instants, covered_link_instants;  // without links.csv: nullopt
+  // Fix methods only (coverage over truth instants, see above); nullopt for relative poses.
+  std::optional<std::size_t> truth_instants, covered_truth_instants;
   std::optional<double> coverage;
   std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb, nees_mean;
 };
@@ -129,7 +154,9 @@ struct RangeBin {
 
 struct MethodResult {
   std::string method;
-  std::size_t rows = 0;              // valid rows of this method in poses.csv (gnss_diff: its outputs)
+  bool absolute = false;             // from fixes.csv: near and by_range stay empty
+  std::size_t rows = 0;              // valid rows of this method in poses.csv (gnss_diff: its outputs;
+                                     // absolute: in fixes.csv)
   std::size_t without_position = 0;  // outputs that carried no position
   std::size_t unmatched = 0;         // rows without truth at their time
   SubsetStats all;
@@ -138,16 +165,32 @@ struct MethodResult {
   std::vector<RangeBin> by_range;
 };
 
+// The horizontal bounding box of a light map's lights: the fixes' active zone [m, ENU].
+struct LightsZone {
+  double min_east_m = 0.0, max_east_m = 0.0, min_north_m = 0.0, max_north_m = 0.0;
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min_east_m && p.x() <= max_east_m && p.y() >= min_north_m && p.y() <= max_north_m;
+  }
+};
+// Throws std::invalid_argument when the map has no light (no zone to speak of).
+LightsZone lights_zone(const io::LightMap& lights);
+
 struct RunResult {
   std::string scenario, fleet, plot_dir;
   std::optional<std::uint32_t> top_view_ego;
   std::string poses_source, truth_source, links_source;  // links_source "" without links.csv
   std::string gnss_source;                               // "" without gnss.csv
-  std::size_t pose_rows = 0, truth_rows = 0, link_rows = 0, gnss_rows = 0;
-  std::vector<std::string> rejected;  // one message per rejected row, in poses, truth, links, gnss order
+  std::string fixes_source, lights_source;               // "" without fixes.csv / a light map
+  std::size_t pose_rows = 0, truth_rows = 0, link_rows = 0, gnss_rows = 0, fix_rows = 0, light_count = 0;
+  std::optional<LightsZone> lights_zone;                 // with a light map
+  // With fixes.csv: truth instants (valid truth rows), and those inside the lights' zone
+  // (nullopt without a light map).
+  std::optional<std::size_t> truth_instants, lights_zone_truth_instants;
+  std::vector<std::string> rejected;  // one message per rejected row, in poses, truth, links, gnss, fixes order
   // gnss_diff: link instants after thinning, and those without a GNSS fix of either vehicle
   // or without the ego's true heading (no output there).
   std::size_t gnss_diff_instants = 0, gnss_diff_without_fix = 0, gnss_diff_without_heading = 0;
+  // Poses and fixes without truth at their time.
   std::size_t unmatched_outside_span = 0, unmatched_in_gap = 0, unmatched_unknown_station = 0,
               unmatched_self = 0;  // neighbour == ego: not a relative pose
   std::optional<std::size_t> link_instants, active_zone_link_instants, near_link_instants;
@@ -167,8 +210,9 @@ struct Report {
 };
 
 // Evaluates every run. Throws std::invalid_argument for invalid options, an empty scenario or
-// fleet name, the same (scenario, fleet) twice, gnss without links, or gnss together with
-// gnss_diff rows in poses.csv (two sources of one method).
+// fleet name, the same (scenario, fleet) twice, gnss without links, gnss together with
+// gnss_diff rows in poses.csv (two sources of one method), a method in both poses.csv and
+// fixes.csv, or a light map without lights.
 Report evaluate(const std::vector<RunInput>& runs, const Options& options);
 RunResult evaluate_run(const RunInput& run, const Options& options);
 

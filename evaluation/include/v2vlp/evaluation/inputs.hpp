@@ -13,6 +13,12 @@
 //                                                      least one visible LED->photodiode link)
 //   gnss.csv   (written by the bridge; optional: the gnss_diff baseline)
 //     time_s,station_id,east_m,north_m                (each vehicle's simulated GNSS fix, ENU)
+//   fixes.csv  (written by the demo; optional: the fixed_lights method)
+//     time_s,station_id,east_m,north_m,cov_ee,cov_en,cov_nn,method,lights_used,status
+//                       (each vehicle's own position from the fixed lights it sees: its
+//                        centre, ENU [m]; cov_ the 2x2 covariance of (east, north) [m^2];
+//                        lights_used the lights in the fit; the cov_ and lights_used
+//                        columns may be absent, a cov_ field empty or nan = no covariance)
 //
 // Columns are found by name; unknown columns are ignored.
 
@@ -77,6 +83,19 @@ struct GnssRow {
   double north_m = 0.0;
 };
 
+struct FixRow {
+  std::size_t line = 0;
+  double time_s = 0.0;  // time of the readings the fix was computed from
+  std::uint32_t station = 0;
+  double east_m = 0.0;  // estimated centre, world ENU [m]
+  double north_m = 0.0;
+  // Optional columns; nullopt when the column is absent or the field empty (or nan).
+  std::optional<double> cov_ee, cov_en, cov_nn;  // [m^2], symmetric positive semi-definite
+  std::optional<std::uint32_t> lights_used;
+  std::string method;  // "fixed_lights"
+  std::string status;  // "ok"
+};
+
 template <class Row>
 struct Table {
   std::string source;               // file name as given, used in messages
@@ -93,11 +112,14 @@ Table<TruthRow> read_truth(std::istream& in, const std::string& source);
 Table<LinkRow> read_links(std::istream& in, const std::string& source);
 // GNSS rows with a (station_id, time_s) already seen are rejected as duplicates.
 Table<GnssRow> read_gnss(std::istream& in, const std::string& source);
+// Fix rows with a (station_id, time_s, method) already seen are rejected as duplicates.
+Table<FixRow> read_fixes(std::istream& in, const std::string& source);
 
 // Same from a file; InputError also when it cannot be opened.
 Table<PoseRow> read_poses_file(const std::string& path);
 Table<TruthRow> read_truth_file(const std::string& path);
 Table<LinkRow> read_links_file(const std::string& path);
 Table<GnssRow> read_gnss_file(const std::string& path);
+Table<FixRow> read_fixes_file(const std::string& path);
 
 }  // namespace v2vlp::evaluation

@@ -9,12 +9,18 @@
 //        "count","coverage","median_m","p95_m","rmse_m","mean_m","max_m",
 //        "ambiguous_share","candidate_correct_share","crlb_m","error_over_crlb","nees_mean",
 //        "outputs","without_position","unmatched","link_instants","covered_link_instants",
-//        "error_vs_range":[{"from_m","to_m","count","median_m","p95_m","rmse_m"}...],
+//        ("truth_instants","covered_truth_instants": absolute_fix only),
+//        "kind" ("relative_pose", or "absolute_fix" for the methods of fixes.csv),
+//        "error_vs_range":[{"from_m","to_m","count","median_m","p95_m","rmse_m"}...] ([] for a fix),
 //        "active_zone":{"count","coverage","median_m","p95_m","rmse_m",...},
-//        "near":{the same keys as active_zone}}}}}},
+//        "near":{the same keys as active_zone} (null for a fix)}}}}},
+//    inputs with fixes: "fixes","fix_rows","lights","light_count",
+//        "lights_zone":{"min_east_m","max_east_m","min_north_m","max_north_m"} or null,
+//        "truth_instants","lights_zone_truth_instants" (null when not applicable),
 //    "targets":[{"scenario","fleet","lighting","method","subset","target","description",
 //        "comparison","threshold","value","verdict","detail"}...]}   (only when targets are given)
-// report.md: per run the method table, then the near slice's table ("Within 10 m"); with
+// report.md: per run the method table (fix methods among the others), then the near slice's
+// table ("Within 10 m", relative poses only), and with fixes a line on them; with
 // targets a final "## Targets (issue 6)" section, one table per check.
 
 #include <string>
