@@ -43,14 +43,24 @@ int run_record(int argc, char** argv) {
       ("help,h", "show this help")
       ("out", po::value(&out_file)->required(), "the CSV file to write")
       ("fixes", po::value(&fixes_file), "also write the absolute poses (fixes.csv) to this file")
-      ("until-idle", po::value<double>(), "exit after this many seconds without a sample (counted from the start) [s]");
+      ("until-idle", po::value<double>(), "exit after this many seconds without a sample [s]")
+      ("first-sample-timeout", po::value<double>(),
+       "with --until-idle: before the first sample, wait this long instead (default: the --until-idle "
+       "time, counted from the start) [s]");
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
-  std::optional<double> until_idle;
+  std::optional<double> until_idle, first_timeout;
   if (vm.count("until-idle")) {
     until_idle = vm["until-idle"].as<double>();
     if (!(std::isfinite(*until_idle) && *until_idle > 0.0)) throw std::invalid_argument("--until-idle must be > 0");
+    first_timeout = until_idle;
+  }
+  if (vm.count("first-sample-timeout")) {
+    if (!until_idle) throw std::invalid_argument("--first-sample-timeout needs --until-idle");
+    first_timeout = vm["first-sample-timeout"].as<double>();
+    if (!(std::isfinite(*first_timeout) && *first_timeout > 0.0))
+      throw std::invalid_argument("--first-sample-timeout must be > 0");
   }
 
   std::ofstream out(out_file);
@@ -96,7 +106,10 @@ int run_record(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(mutex);
       out.flush();  // a killed recorder keeps what it received
       if (fixes_out.is_open()) fixes_out.flush();
-      if (until_idle && clock::now() - last_sample > std::chrono::duration<double>(*until_idle)) break;
+      // Until the first sample the idle time counts from the start, against its own timeout: the
+      // publishers may take a while to start, and then the stream's own gaps matter.
+      const double limit = rows + fix_rows == 0 ? first_timeout.value_or(0.0) : until_idle.value_or(0.0);
+      if (until_idle && clock::now() - last_sample > std::chrono::duration<double>(limit)) break;
     }
   }
   out.flush();

@@ -34,9 +34,9 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   #  - PipelineTest.ALateJoining... and .AKilledLocalizer...: the same vehicle, localizer and
   #    record commands as PipelineTest.ReplayLocalizersAndRecorder..., only started late or
   #    killed: what they add is DDS discovery timing, not code of ours (a stream that starts
-  #    mid-way is FrameMatcher's and LocalizationService's unit tests). Their fixed 2.5 s / 3 s
-  #    choreography also assumes the replay has started by then, which the sanitizers' slower
-  #    process start-up can break.
+  #    mid-way is FrameMatcher's and LocalizationService's unit tests). The restart test also
+  #    times the restarted process (poses within 1 s of log time), which the sanitizers' slower
+  #    process start-up would measure instead.
   #  - package.find_package_consumer: installs and compiles a consumer: CMake packaging, which
   #    does not depend on the sanitizer flags.
   #  - WindowPoseEstimator.WithNightShotNoise..., .AQueueWithNoisyOdometry..., .AQueueKeepsItsTrueRange...:

@@ -11,7 +11,9 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -126,20 +128,49 @@ class PipelineTest : public ::testing::Test {
     args.insert(args.end(), {"--domain", domain_});
     return std::make_unique<Process>(args, dir_ / (name + ".txt"));
   }
+  // Ends once no pose came for until_idle_s; before the first one it waits as long as the
+  // vehicle waits for its readers (process start-up on a loaded machine).
   std::unique_ptr<Process> recorder(double until_idle_s) {
     return start("record", {"record", "--out", (dir_ / "poses.csv").string(), "--until-idle",
-                            std::to_string(until_idle_s)});
+                            std::to_string(until_idle_s), "--first-sample-timeout", kWaitTimeout});
   }
   std::unique_ptr<Process> localizer(int station, const std::string& tag = "") {
     return start("localizer" + std::to_string(station) + tag,
                  {"localizer", "--fleet", (dir_ / "FLEET.json").string(), "--station-id", std::to_string(station)});
   }
-  std::unique_ptr<Process> vehicle(int wait_readers, std::vector<std::string> extra = {}) {
+  std::unique_ptr<Process> vehicle(int wait_readers, std::vector<std::string> extra = {}, const char* rate = kRate) {
     std::vector<std::string> args = {"vehicle", "--fleet", (dir_ / "FLEET.json").string(), "--replay",
-                                     (dir_ / "log").string(), "--rate", kRate, "--wait-readers",
+                                     (dir_ / "log").string(), "--rate", rate, "--wait-readers",
                                      std::to_string(wait_readers), "--wait-timeout", kWaitTimeout};
     args.insert(args.end(), extra.begin(), extra.end());
     return start("vehicle", args);
+  }
+
+  // The newest log time among the poses recorded so far (the recorder flushes every 20 ms), of
+  // `ego` or of any; -infinity before the first. A line still being written is skipped. What
+  // the test does next then follows the replay's progress, not a guess of the wall time.
+  double newest_pose_time(std::optional<std::uint32_t> ego = std::nullopt) const {
+    std::ifstream in(dir_ / "poses.csv");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    double newest = -std::numeric_limits<double>::infinity();
+    std::size_t begin = text.find('\n');  // after the header
+    while (begin != std::string::npos) {
+      const std::size_t end = text.find('\n', begin + 1);
+      if (end == std::string::npos) break;  // incomplete line
+      const std::string line = text.substr(begin + 1, end - begin - 1);
+      char* after = nullptr;
+      const double t = std::strtod(line.c_str(), &after);
+      const unsigned long e = *after == ',' ? std::strtoul(after + 1, nullptr, 10) : 0;
+      if (!ego || e == *ego) newest = std::max(newest, t);
+      begin = end;
+    }
+    return newest;
+  }
+  bool wait_for_pose_time(double log_time_s, std::optional<std::uint32_t> ego = std::nullopt) const {
+    return test::wait_until([&] { return newest_pose_time(ego) >= log_time_s; },
+                            std::chrono::seconds(std::stoi(kWaitTimeout)));
   }
 
   std::vector<Row> read_poses() const {
@@ -214,7 +245,8 @@ TEST_F(PipelineTest, ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining) 
   auto record = recorder(3.0);
   auto loc1 = localizer(1);
   auto replay = vehicle(1);
-  std::this_thread::sleep_for(3s);  // the replay is at log time ~5 s
+  // Vehicle 1's localizer has published a pose of log time 4 s: the replay has passed it.
+  ASSERT_TRUE(wait_for_pose_time(4.0, 1u)) << "no pose of log time >= 4 s";
   auto loc2 = localizer(2);
   ASSERT_EQ(replay->wait(), 0);
   ASSERT_EQ(record->wait(), 0);
@@ -228,8 +260,8 @@ TEST_F(PipelineTest, ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining) 
   int late = 0;
   for (const auto& r : rows) {
     if (r.ego != 2) continue;
-    // It started 3 s (6 s of log) after the replay: it cannot have heard anything before log
-    // time 4 s even if the replay began the instant the vehicle process started.
+    // It started after the replay had passed log time 4 s: it cannot have heard anything older
+    // (best-effort, volatile samples).
     EXPECT_GE(r.time_s, 4.0);
     if (r.status == "ok") ++late;
   }
@@ -237,16 +269,22 @@ TEST_F(PipelineTest, ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining) 
   EXPECT_GE(late, 40);
 }
 
+// Issue 5: a localizer killed with SIGKILL and restarted publishes poses again within 1 s of
+// log time after its restart, beyond what any localizer needs from its start before its first
+// pose (the window's warm-up: the log's first poses come only after ~1.4 s of readings of the
+// two standing cars). The replay runs in real time here, so that 1 s of log is 1 s of the
+// restarted process's start-up and discovery.
 TEST_F(PipelineTest, AKilledLocalizerResumesPublishingAfterARestart) {
   auto record = recorder(3.0);
   auto loc1 = localizer(1);
   auto loc2 = localizer(2);
-  auto replay = vehicle(2);
-  std::this_thread::sleep_for(2500ms);
+  auto replay = vehicle(2, {}, "1");
+  ASSERT_TRUE(wait_for_pose_time(2.0, 1u)) << "vehicle 1's localizer never published";
   loc1->signal(SIGKILL);
   EXPECT_EQ(loc1->wait(), 128 + SIGKILL);
-  std::this_thread::sleep_for(500ms);
-  auto restarted = localizer(1, "_restarted");  // restarted by ~3 s: log time <= 6 s
+  // Where the replay is now: vehicle 2's localizer keeps publishing through the kill.
+  const double restart_log_time = newest_pose_time(2u);
+  auto restarted = localizer(1, "_restarted");
   ASSERT_EQ(replay->wait(), 0);
   ASSERT_EQ(record->wait(), 0);
   restarted->signal(SIGTERM);
@@ -257,8 +295,20 @@ TEST_F(PipelineTest, AKilledLocalizerResumesPublishingAfterARestart) {
   const auto rows = read_poses();
   check_against_truth(rows);
   int after_restart = 0;
-  for (const auto& r : rows)
-    if (r.ego == 1 && r.time_s > 7.5 && r.status == "ok") ++after_restart;
+  double first_after_restart = std::numeric_limits<double>::infinity();
+  double first_of_vehicle_2 = std::numeric_limits<double>::infinity();  // its localizer ran from the log's start
+  for (const auto& r : rows) {
+    if (r.ego == 2) first_of_vehicle_2 = std::min(first_of_vehicle_2, r.time_s);
+    if (r.ego != 1 || r.time_s <= restart_log_time) continue;
+    first_after_restart = std::min(first_after_restart, r.time_s);
+    if (r.time_s > 7.5 && r.status == "ok") ++after_restart;
+  }
+  const double warm_up = first_of_vehicle_2 - scenario_.beacons().front().time_s;
+  std::cerr << "restart at log time " << restart_log_time << ": first pose after " << first_after_restart - restart_log_time
+            << " s (from the log's start: " << warm_up << " s)\n";
+  EXPECT_LE(first_after_restart - restart_log_time, warm_up + 1.0)
+      << "restarted at log time " << restart_log_time << ", first pose at " << first_after_restart
+      << "; from the log's start the first pose needs " << warm_up << " s";
   // Log 8..10 s: vehicle 2 turns (tx_rotation for vehicle 1), 10.5..11.5 s: both turn.
   EXPECT_GE(after_restart, 40);
 }
