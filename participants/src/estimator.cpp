@@ -28,6 +28,7 @@ EstimatorStats& EstimatorStats::operator+=(const EstimatorStats& o) {
   degenerate += o.degenerate;
   no_solution += o.no_solution;
   invalid += o.invalid;
+  updates += o.updates;
   fits += o.fits;
   ambiguous += o.ambiguous;
   not_converged += o.not_converged;

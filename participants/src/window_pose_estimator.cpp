@@ -144,6 +144,7 @@ void WindowPoseEstimator::update(std::uint32_t id, Neighbour& n, std::vector<Rel
   const double t_ref = n.instants.back().time_s;
   if (t_ref - n.last_update_s < options_.update_period_s - kPeriodSlack) return;
   n.last_update_s = t_ref;
+  ++stats_.updates;
   estimate_window(id, n, out);
   if (options_.snapshot) estimate_snapshot(id, n, out);
 }

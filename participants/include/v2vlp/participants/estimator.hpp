@@ -46,6 +46,7 @@ struct EstimatorStats {
   // Windowed estimator (WindowPoseEstimator): fits attempted ("window" and "snapshot"), and the
   // outcomes that published nothing or published an ambiguous pose. `solved` counts its poses,
   // `degenerate` its degenerate fits, `invalid` its non-finite samples.
+  std::uint64_t updates = 0;  // neighbour-updates: one neighbour's estimate renewed (its window and snapshot)
   std::uint64_t fits = 0;
   std::uint64_t ambiguous = 0;         // published with status "ambiguous"
   std::uint64_t not_converged = 0;
