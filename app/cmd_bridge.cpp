@@ -16,6 +16,7 @@
 #include "v2vlp/io/light_map.hpp"
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/topics.hpp"
+#include "v2vlp/sim_bridge/lossy_sink.hpp"
 #include "v2vlp/sim_bridge/csv_sink.hpp"
 #include "v2vlp/sim_bridge/dds_sink.hpp"
 #include "v2vlp/sim_bridge/traffic.hpp"
@@ -66,7 +67,10 @@ int run_bridge(int argc, char** argv) {
       ("lights", po::value(&lights_file),
        "map of fixed lights (tunnel, garage: scenarios/tunnel/tunnel.lights.json) that the cars' roof "
        "photodiodes see; their samples carry the light's id as tx_station_id")
-      ("no-dds", "do not publish over DDS (with --csv-out)");
+      ("no-dds", "do not publish over DDS (with --csv-out)")
+      ("drop", po::value<double>()->default_value(0.0),
+       "lose each beacon and photodiode sample on its way to DDS with this probability, in [0, 1) "
+       "(radio loss; the CSV files keep everything)");
   v2vlp::app::add_dds_options(opts, dds_options);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
@@ -129,12 +133,14 @@ int run_bridge(int argc, char** argv) {
   }
   std::unique_ptr<vp::OwnedParticipant> participant;
   std::unique_ptr<sb::DdsSink> dds_sink;
+  std::unique_ptr<sb::LossySink> lossy;
   if (dds) {
     dds_options.load_profiles();
     vp::register_types();
     participant = std::make_unique<vp::OwnedParticipant>(dds_options.domain, dds_options.participant_profile);
     dds_sink = std::make_unique<sb::DdsSink>(participant->get());
-    bridge.add_sink(*dds_sink);
+    lossy = std::make_unique<sb::LossySink>(*dds_sink, vm["drop"].as<double>(), config.seed);
+    bridge.add_sink(*lossy);
   }
 
   v2vlp::app::LoopOptions loop;
@@ -148,6 +154,8 @@ int run_bridge(int argc, char** argv) {
             << " s after " << result.wall_s << " s: " << c.appeared << " vehicles, " << c.beacons << " beacons, "
             << c.samples << " photodiode samples, " << c.truths << " truth rows";
   if (dds_sink) std::cerr << ", " << dds_sink->rejected().total() << " refused by DDS";
+  if (lossy && (lossy->dropped_beacons() || lossy->dropped_samples()))
+    std::cerr << ", " << lossy->dropped_beacons() << " beacons and " << lossy->dropped_samples() << " samples lost (--drop)";
   std::cerr << "\n";
   if (csv) {
     csv->finish();

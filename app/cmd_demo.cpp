@@ -34,6 +34,7 @@
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp/sim_bridge/csv_sink.hpp"
 #include "v2vlp/sim_bridge/dds_sink.hpp"
+#include "v2vlp/sim_bridge/lossy_sink.hpp"
 #include "v2vlp/sim_bridge/traffic.hpp"
 
 extern char** environ;
@@ -83,6 +84,7 @@ struct Settings {
   double duration_s = 60.0;
   sb::Lighting lighting = sb::Lighting::night;
   long seed = 1;
+  double drop = 0.0;  // radio loss of beacons and samples on their way to the localizers
 };
 
 struct RunOutcome {
@@ -134,13 +136,14 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   sb::CsvSink csv(staged.staging());
   v2vlp::app::LinksCsvSink links(staged.staged("links.csv"));
   sb::DdsSink dds(participant.get());
+  sb::LossySink lossy(dds, settings.drop, config.seed);
   sb::Bridge bridge(*traffic, config);
   bridge.add_sink(counts);
   bridge.add_sink(diagnostics);  // the truth before the services can ask for it
   bridge.add_sink(localizers);  // a new vehicle's readers exist before the DDS sink publishes for it
   bridge.add_sink(csv);
   bridge.add_sink(links);
-  bridge.add_sink(dds);
+  bridge.add_sink(lossy);
 
   std::cerr << label << traffic->version().text << ", DDS domain " << spec.domain << ", "
             << sb::to_string(settings.lighting) << std::endl;
@@ -285,6 +288,9 @@ int run_demo(int argc, char** argv) {
       ("out", po::value(&out)->default_value(out), "output directory")
       ("day", "daylight background noise (default: night)")
       ("seed", po::value(&settings.seed)->default_value(settings.seed), "seed of every random draw")
+      ("drop", po::value(&settings.drop)->default_value(settings.drop),
+       "lose each beacon and photodiode sample on its way to the localizers with this probability, "
+       "in [0, 1) (radio loss; truth, links and replay files keep everything)")
       ("scenarios-dir", po::value(&scenarios_dir), "where <name>/<name>.sumocfg are (default: found next to the executable)")
       ("jobs,j", po::value(&jobs)->default_value(jobs), "runs at the same time (child processes)")
       ("no-plots", "write report.json and report.md only");
@@ -301,6 +307,7 @@ int run_demo(int argc, char** argv) {
   if (!(std::isfinite(settings.duration_s) && settings.duration_s > 0.0))
     throw std::invalid_argument("--duration must be finite and > 0");
   if (vm.count("day")) settings.lighting = sb::Lighting::day;
+  if (!(settings.drop >= 0.0 && settings.drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
 
   std::vector<std::string> scenarios;
   if (scenario == "all") {
@@ -343,6 +350,7 @@ int run_demo(int argc, char** argv) {
     std::vector<std::string> common = {"--duration", std::to_string(settings.duration_s), "--out", out, "--seed",
                                        std::to_string(settings.seed), "--scenarios-dir", dir, "--run-only"};
     if (settings.lighting == sb::Lighting::day) common.push_back("--day");
+    if (settings.drop > 0.0) common.insert(common.end(), {"--drop", std::to_string(settings.drop)});
     if (profiles) common.insert(common.end(), {"--profiles", *profiles});
     finished = run_children(specs, common, jobs);
   } else {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <random>
 #include <thread>
 
 #include "command.hpp"
@@ -27,7 +28,8 @@ extern "C" void on_vehicle_signal(int) { g_stop = true; }
 int run_vehicle(int argc, char** argv) {
   std::string fleet_file, replay_dir;
   v2vlp::app::DdsOptions dds;
-  double rate = 1.0, wait_timeout = 10.0;
+  double rate = 1.0, wait_timeout = 10.0, drop = 0.0;
+  unsigned long seed = 1;
   int wait_readers = 0;
   po::options_description opts(
       "v2vlp vehicle --fleet FLEET.json --replay DIR [options]\n"
@@ -41,12 +43,18 @@ int run_vehicle(int argc, char** argv) {
       ("rate", po::value(&rate)->default_value(1.0), "replay speed: 1 = real time, 2 = twice as fast")
       ("wait-readers", po::value(&wait_readers)->default_value(0),
        "before replaying, wait until this many readers matched both topics")
-      ("wait-timeout", po::value(&wait_timeout)->default_value(10.0), "at most this long for --wait-readers [s]");
+      ("wait-timeout", po::value(&wait_timeout)->default_value(10.0), "at most this long for --wait-readers [s]")
+      ("drop", po::value(&drop)->default_value(0.0),
+       "lose each beacon and photodiode sample with this probability, in [0, 1) (radio loss)")
+      ("seed", po::value(&seed)->default_value(1), "seed of the --drop draws");
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
   if (!(std::isfinite(rate) && rate > 0.0)) throw std::invalid_argument("--rate must be finite and > 0");
   if (!(std::isfinite(wait_timeout) && wait_timeout >= 0.0)) throw std::invalid_argument("--wait-timeout must be >= 0");
+  if (!(drop >= 0.0 && drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
+  std::mt19937_64 loss_rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
   const auto fleet = v2vlp::io::read_fleet_file(fleet_file);
   const auto log = vp::read_replay_log(replay_dir, fleet.vehicles);
@@ -75,7 +83,7 @@ int run_vehicle(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     }
-    std::size_t published = 0, refused = 0;
+    std::size_t published = 0, refused = 0, lost = 0;
     if (!log.events.empty()) {
       const double t0 = log.events.front().time_s;
       const auto start = clock::now();
@@ -83,12 +91,17 @@ int run_vehicle(int argc, char** argv) {
         if (g_stop) break;
         std::this_thread::sleep_until(start + std::chrono::duration_cast<clock::duration>(
                                                   std::chrono::duration<double>((e.time_s - t0) / rate)));
+        if (drop > 0.0 && uniform(loss_rng) < drop) {
+          ++lost;
+          continue;
+        }
         const bool ok = e.is_beacon ? beacons.publish(e.beacon) : samples.publish(e.sample);
         ++(ok ? published : refused);
       }
     }
     std::cerr << "v2vlp vehicle: published " << published << " samples" << (refused ? ", DDS refused " : "")
-              << (refused ? std::to_string(refused) : std::string()) << (g_stop ? " (interrupted)" : "") << "\n";
+              << (refused ? std::to_string(refused) : std::string()) << (lost ? ", lost " + std::to_string(lost) + " (--drop)" : std::string())
+              << (g_stop ? " (interrupted)" : "") << "\n";
   }
   return log.errors.empty() ? 0 : 3;
 }

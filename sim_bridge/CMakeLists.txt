@@ -15,6 +15,7 @@ add_library(v2vlp_sim_bridge
   src/libsumo_simulation.cpp
   src/libtraci_simulation.cpp
   src/bridge.cpp
+  src/lossy_sink.cpp
   src/csv_sink.cpp
 )
 add_library(v2vlp::sim_bridge ALIAS v2vlp_sim_bridge)

@@ -5,6 +5,7 @@ add_executable(v2vlp_sim_bridge_tests
   fleets_test.cpp
   optics_test.cpp
   csv_sink_test.cpp
+  lossy_sink_test.cpp
   gnss_test.cpp
   bridge_test.cpp
 )

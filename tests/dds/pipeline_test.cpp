@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -311,6 +312,61 @@ TEST_F(PipelineTest, AKilledLocalizerResumesPublishingAfterARestart) {
       << "; from the log's start the first pose needs " << warm_up << " s";
   // Log 8..10 s: vehicle 2 turns (tx_rotation for vehicle 1), 10.5..11.5 s: both turn.
   EXPECT_GE(after_restart, 40);
+}
+
+// Issue 5: 30 % random loss of beacons and photodiode samples (independently, on the way to
+// DDS) still gives poses most of the time, with bounded error: the same log is replayed without
+// and then with the loss.
+TEST_F(PipelineTest, ThirtyPercentLossOfBeaconsAndSamplesStillGivesPosesMostOfTheTime) {
+  const auto run = [&](std::vector<std::string> vehicle_args) {
+    auto record = recorder(3.0);
+    auto loc1 = localizer(1);
+    auto loc2 = localizer(2);
+    auto replay = vehicle(2, vehicle_args);
+    EXPECT_EQ(replay->wait(), 0);
+    EXPECT_EQ(record->wait(), 0);
+    loc1->signal(SIGTERM);
+    loc2->signal(SIGTERM);
+    EXPECT_EQ(loc1->wait(), 0);
+    EXPECT_EQ(loc2->wait(), 0);
+    return read_poses();  // the next recorder starts poses.csv afresh
+  };
+  // The link is visible throughout the log; from 2 s on (after the window's warm-up, 0.8 s
+  // without loss) each 0.1 s of log time should hold a pose of each vehicle.
+  constexpr double kFrom = 2.0, kBin = 0.1;
+  const double to = scenario_.beacons().back().time_s;
+  const auto bins = static_cast<int>(std::floor((to - kFrom) / kBin));
+  struct Outcome {
+    double coverage = 0.0, median_window_error_m = 0.0;
+  };
+  const auto outcome = [&](const std::vector<Row>& rows, std::uint32_t ego) {
+    std::set<int> covered;
+    std::vector<double> errors;
+    for (const auto& r : rows) {
+      if (r.ego != ego || r.status != "ok" || r.time_s < kFrom) continue;
+      covered.insert(static_cast<int>(std::floor((r.time_s - kFrom) / kBin)));
+      if (r.method == "window")
+        errors.push_back((r.position - scenario_.truth(r.ego, r.neighbour, r.time_s).position_body).norm());
+    }
+    Outcome o;
+    o.coverage = static_cast<double>(covered.size()) / bins;
+    std::sort(errors.begin(), errors.end());
+    o.median_window_error_m = errors.empty() ? std::numeric_limits<double>::infinity() : errors[errors.size() / 2];
+    return o;
+  };
+  const auto full = run({});
+  const auto lossy = run({"--drop", "0.3"});
+  for (std::uint32_t ego : {1u, 2u}) {
+    const Outcome a = outcome(full, ego), b = outcome(lossy, ego);
+    std::cerr << "ego " << ego << ": coverage " << a.coverage << " -> " << b.coverage << ", window median error "
+              << a.median_window_error_m << " -> " << b.median_window_error_m << " m\n";
+    EXPECT_GE(b.coverage, 0.8) << ego;
+    // Bounded: half the window's poses within 0.5 m, less than half a lane's width, the least a
+    // pose must give to be of use. Known flaw, measured here: the loss makes that error 20x
+    // (1 cm -> 20 cm) because a lost beacon's displacement is missing from the odometry chain
+    // (each beacon carries only the displacement since the previous one) -- see the README.
+    EXPECT_LE(b.median_window_error_m, 0.5) << ego;
+  }
 }
 
 // A copy of the shipped profiles file with the beacon writer made RELIABLE.
