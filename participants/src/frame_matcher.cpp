@@ -1,6 +1,7 @@
 #include "v2vlp/participants/frame_matcher.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <optional>
@@ -159,8 +160,9 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   std::vector<MatchedSample> out;
   const std::string what = "beacon t=" + std::to_string(b.time_s) + " s";
   if (!finite(b.time_s) || !finite(b.heading_deg) || (b.displacement_available() && !finite(b.displacement_m)) ||
-      !finite(b.displacement_std_m)) {
-    reject(RejectReason::non_finite, b.station_id, what + ": time, heading or displacement is NaN/inf");
+      !finite(b.displacement_std_m) || !finite(b.odometer_variance_m2) ||
+      (b.odometer_available() && !finite(b.odometer_m))) {
+    reject(RejectReason::non_finite, b.station_id, what + ": time, heading, displacement or odometer is NaN/inf");
     return out;
   }
   if (!(b.heading_deg >= 0.0 && b.heading_deg < 360.0)) {
@@ -201,27 +203,48 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   const double yaw = heading_deg_to_yaw(b.heading_deg);
   // After a gap the odometry chain restarts (the displacement spans lost beacons); the bracket
   // across the gap stays, so that samples inside it are rejected as "gap", not "stale".
+  // The beacon's own odometer travels with its record: the next beacon of the same epoch is
+  // differenced against it.
+  const auto record = [&](Eigen::Vector2d odometry, std::uint64_t segment, double variance) {
+    BeaconRecord r{b.time_s, yaw, odometry, segment, variance};
+    r.has_odometer = b.odometer_available();
+    r.odometer = b.odometer_m;
+    r.odometer_variance = b.odometer_variance_m2;
+    r.odometer_epoch = b.odometer_epoch;
+    st.beacons.push_back(r);
+  };
   if (st.beacons.empty() || b.time_s - st.beacons.back().time_s > options_.max_beacon_gap_s) {
-    st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), next_segment_++, 0.0});
+    record(Eigen::Vector2d::Zero(), next_segment_++, 0.0);
   } else {
     BeaconRecord& prev = st.beacons.back();
-    if (b.displacement_available()) {
+    // The odometry since the previous beacon received: the odometers' difference when both have
+    // one of the same epoch (right even when beacons between them were lost), else this beacon's
+    // displacement, which is relative to the previous beacon *sent* (wrong after a loss, which
+    // an odometer-less producer leaves the receiver no way to see).
+    const bool odometer = b.odometer_available() && prev.has_odometer && prev.odometer_epoch == b.odometer_epoch;
+    if (odometer || b.displacement_available()) {
       // The interval before the previous beacon had no odometry: a new chain starts at it, since
-      // this displacement is relative to it.
-      if (prev.segment == 0) prev = {prev.time_s, prev.yaw, Eigen::Vector2d::Zero(), next_segment_++, 0.0};
-      const Pose2 prev_pose{prev.odometry, prev.yaw};
-      const Eigen::Vector2d odometry = prev_pose.to_world(b.displacement_m);
-      const double variance = prev.variance + b.displacement_std_m * b.displacement_std_m;
+      // this odometry is relative to it.
+      if (prev.segment == 0) {
+        prev.odometry = Eigen::Vector2d::Zero();
+        prev.segment = next_segment_++;
+        prev.variance = 0.0;
+      }
+      const Eigen::Vector2d odometry =
+          odometer ? Eigen::Vector2d(prev.odometry + (b.odometer_m - prev.odometer))
+                   : Pose2{prev.odometry, prev.yaw}.to_world(b.displacement_m);
+      const double variance = prev.variance + (odometer ? std::max(0.0, b.odometer_variance_m2 - prev.odometer_variance)
+                                                        : b.displacement_std_m * b.displacement_std_m);
       if (odometry.allFinite() && std::isfinite(variance)) {
-        st.beacons.push_back({b.time_s, yaw, odometry, prev.segment, variance});
+        record(odometry, prev.segment, variance);
       } else {
         // A displacement (or its uncertainty) so large that the integrated position overflows:
         // no odometry across it.
         reject(RejectReason::non_finite, b.station_id, what + ": its displacement overflows the odometry");
-        st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0, 0.0});
+        record(Eigen::Vector2d::Zero(), 0, 0.0);
       }
     } else {
-      st.beacons.push_back({b.time_s, yaw, Eigen::Vector2d::Zero(), 0, 0.0});
+      record(Eigen::Vector2d::Zero(), 0, 0.0);
     }
   }
   while (st.beacons.size() > 2 && st.beacons[1].time_s < b.time_s - options_.history_s) st.beacons.pop_front();

@@ -1,5 +1,7 @@
 #include "v2vlp/participants/replay_log.hpp"
 
+#include "v2vlp/localization/angles.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +37,14 @@ ReplayLog read_replay_log(const std::string& dir, const std::vector<VehicleConfi
     const auto c_hstd = csv.column("heading_std_deg"), c_speed = csv.column("speed_mps"),
                c_yaw_rate = csv.column("yaw_rate_deg_s"), c_dstd = csv.column("disp_std_m");
     std::map<std::uint32_t, bool> seen;
+    // The log is the sender's own: each station's odometer is summed from its rows as the sender
+    // would (a replay with --drop then loses beacons, not odometry).
+    struct Odometer {
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      double variance = 0.0, heading_deg = 0.0;
+      std::uint32_t epoch = 0;
+    };
+    std::map<std::uint32_t, Odometer> odometers;
     io::CsvRow row;
     for (;;) {
       try {
@@ -56,6 +66,19 @@ ReplayLog read_replay_log(const std::string& dir, const std::vector<VehicleConfi
         if (auto v = csv.optional_finite(row, c_hstd)) e.beacon.heading_std_deg = *v;
         if (auto v = csv.optional_finite(row, c_speed)) e.beacon.speed_mps = *v;
         if (auto v = csv.optional_finite(row, c_yaw_rate)) e.beacon.yaw_rate_deg_s = *v;
+        Odometer& o = odometers[station];
+        if (e.beacon.displacement_available()) {
+          o.sum += Pose2{Eigen::Vector2d::Zero(), heading_deg_to_yaw(o.heading_deg)}.to_world(disp);
+          o.variance += disp_std * disp_std;
+        } else {
+          ++o.epoch;
+          o.sum.setZero();
+          o.variance = 0.0;
+        }
+        o.heading_deg = heading;
+        e.beacon.odometer_m = o.sum;
+        e.beacon.odometer_variance_m2 = o.variance;
+        e.beacon.odometer_epoch = o.epoch;
         seen[station] = true;
         log.events.push_back(std::move(e));
         ++log.beacons;

@@ -41,6 +41,10 @@ msg::Beacon to_msg(const BeaconData& b) {
   m.disp_forward_m(b.displacement_m.x());
   m.disp_left_m(b.displacement_m.y());
   m.disp_std_m(b.displacement_std_m);
+  m.odom_east_m(b.odometer_m.x());
+  m.odom_north_m(b.odometer_m.y());
+  m.odom_variance_m2(b.odometer_variance_m2);
+  m.odom_epoch(b.odometer_epoch);
   m.length_m(b.length_m);
   m.width_m(b.width_m);
   std::vector<msg::EmitterInfo> emitters;
@@ -69,6 +73,9 @@ BeaconData from_msg(const msg::Beacon& m) {
   b.yaw_rate_deg_s = m.yaw_rate_deg_s();
   b.displacement_m = {m.disp_forward_m(), m.disp_left_m()};
   b.displacement_std_m = m.disp_std_m();
+  b.odometer_m = {m.odom_east_m(), m.odom_north_m()};
+  b.odometer_variance_m2 = m.odom_variance_m2();
+  b.odometer_epoch = m.odom_epoch();
   b.length_m = m.length_m();
   b.width_m = m.width_m();
   for (const auto& info : m.emitters()) {

@@ -211,6 +211,86 @@ TEST(FrameMatcher, AccumulatesTheDeclaredOdometryVarianceAlongTheChain) {
   EXPECT_NEAR(m2[0].rx_odometry_variance, 8e-6, kVarianceTolerance);
 }
 
+// A vehicle driving a curve, its beacons summing an odometer as the bridge's do; the matcher
+// gets them all, or every second one lost: the odometry of the samples must be the same (issue
+// 5: radio loss). Without the odometer the lost beacons' displacements are simply missing.
+TEST(FrameMatcher, WithAnOdometerALostBeaconLosesNoOdometry) {
+  struct Sent {
+    BeaconData with_odometer, without;
+  };
+  std::vector<Sent> sent;
+  Eigen::Vector2d odometer = Eigen::Vector2d::Zero();
+  double variance = 0.0, heading = 80.0;
+  for (int k = 0; k <= 8; ++k) {
+    const double t = 0.05 * k;
+    const Eigen::Vector2d disp = k == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(0.6 + 0.01 * k, 0.02 * k);
+    const double std_m = k == 0 ? -1.0 : 0.001 * k;
+    if (k > 0) {
+      odometer += Pose2{Eigen::Vector2d::Zero(), heading_deg_to_yaw(heading)}.to_world(disp);
+      variance += std_m * std_m;
+    }
+    heading = wrap_360(heading + (k == 0 ? 0.0 : 7.0));  // turning right, across 90 deg
+    Sent s{beacon(kNeighbour, t, heading, disp, std_m), beacon(kNeighbour, t, heading, disp, std_m)};
+    s.with_odometer.odometer_m = odometer;
+    s.with_odometer.odometer_variance_m2 = variance;
+    s.with_odometer.odometer_epoch = 1;
+    sent.push_back(s);
+  }
+  struct Got {
+    Eigen::Vector2d odometry;
+    double variance;
+  };
+  const auto run = [&](bool lose_odd, bool odometer) {
+    Fixture f;
+    for (int k = 0; k <= 8; ++k) f.matcher.add_beacon(beacon(kEgo, 0.05 * k, 0.0));
+    for (int k = 0; k <= 8; ++k)
+      if (!lose_odd || k % 2 == 0) f.matcher.add_beacon(odometer ? sent[k].with_odometer : sent[k].without);
+    std::vector<Got> got;
+    for (int k = 0; k <= 8; k += 2) {
+      const auto m = f.matcher.add_sample(sample(0.05 * k));
+      EXPECT_EQ(m.size(), 1u) << k;
+      if (!m.empty()) got.push_back({m[0].tx_odometry, m[0].tx_odometry_variance});
+    }
+    return got;
+  };
+  const auto all = run(false, true), lossy = run(true, true), lossy_without = run(true, false);
+  ASSERT_EQ(all.size(), 5u);
+  ASSERT_EQ(lossy.size(), 5u);
+  // Sums of a few metre-sized vectors and millimetre variances: rounding only.
+  constexpr double kVarianceTolerance = 1e-18;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_NEAR((lossy[i].odometry - all[i].odometry).norm(), 0.0, kOdometryTolerance) << i;
+    EXPECT_NEAR(lossy[i].variance, all[i].variance, kVarianceTolerance) << i;
+  }
+  // The displacement chain alone puts the samples metres off (half the path is missing).
+  EXPECT_GT((lossy_without.back().odometry - all.back().odometry).norm(), 1.0);
+}
+
+TEST(FrameMatcher, AnOdometerOfAnotherEpochRestartsTheChainAtThatBeacon) {
+  Fixture f;
+  for (double t : {0.0, 0.05, 0.1}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+  BeaconData b0 = beacon(kNeighbour, 0.0, 0.0, {0.0, 0.0}, -1.0), b1 = beacon(kNeighbour, 0.05, 0.0, {0.5, 0.0}, 0.001),
+             b2 = beacon(kNeighbour, 0.1, 0.0, {0.5, 0.0}, 0.001);
+  b0.odometer_variance_m2 = 0.0;
+  b0.odometer_epoch = 1;
+  b1.odometer_m = {0.5, 0.0};
+  b1.odometer_variance_m2 = 1e-6;
+  b1.odometer_epoch = 1;
+  // A teleport between b1 and b2: the sender's odometer restarted (epoch 2) and b2 has no
+  // displacement either.
+  b2.displacement_std_m = -1.0;
+  b2.odometer_m = {0.0, 0.0};
+  b2.odometer_variance_m2 = 0.0;
+  b2.odometer_epoch = 2;
+  for (const auto& b : {b0, b1, b2}) f.matcher.add_beacon(b);
+  const auto first = f.matcher.add_sample(sample(0.025));
+  const auto across = f.matcher.add_sample(sample(0.075));
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(across.size(), 1u);
+  EXPECT_NE(first[0].tx_segment, 0u);
+  EXPECT_EQ(across[0].tx_segment, 0u) << "no odometry across the restart";
+}
+
 TEST(FrameMatcher, ABeaconWithoutDisplacementBreaksTheOdometryChain) {
   Fixture f;
   for (double t : {0.0, 0.1, 0.2}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));

@@ -72,6 +72,10 @@ struct VehicleState {
   bool has_beacon = false;  // the displacement baseline
   Pose2 beacon_pose;
   double beacon_time = 0.0;
+  double beacon_heading_deg = 0.0;  // as reported in the previous beacon
+  Eigen::Vector2d odometer = Eigen::Vector2d::Zero();
+  double odometer_variance = 0.0;
+  std::uint32_t odometer_epoch = 0;
 
   VehicleState(Rng r, const CompassNoise& c, Rng g, const GnssNoiseParams& gp)
       : rng(std::move(r)), compass(c), gnss_rng(std::move(g)), gnss(gp, gnss_rng) {}
@@ -180,7 +184,18 @@ struct Bridge::Impl {
         b.disp_forward_m = measured.x();
         b.disp_left_m = measured.y();
         b.disp_sigma_m = odometry.odometry_sigma_m(dt);
+        v.odometer += Pose2{Eigen::Vector2d::Zero(), heading_deg_to_yaw(v.beacon_heading_deg)}.to_world(measured);
+        v.odometer_variance += b.disp_sigma_m * b.disp_sigma_m;
+      } else {
+        // No displacement into this beacon: a new odometer epoch starts here.
+        ++v.odometer_epoch;
+        v.odometer.setZero();
+        v.odometer_variance = 0.0;
       }
+      b.odometer_m = v.odometer;
+      b.odometer_variance_m2 = v.odometer_variance;
+      b.odometer_epoch = v.odometer_epoch;
+      v.beacon_heading_deg = b.heading_deg;
       v.has_beacon = true;
       v.beacon_pose = pose;
       v.beacon_time = s;

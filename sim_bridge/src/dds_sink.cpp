@@ -38,7 +38,12 @@ participants::BeaconData DdsSink::to_beacon_data(const Beacon& b, const std::vec
   if (b.displacement_valid) {
     d.displacement_m = Eigen::Vector2d(b.disp_forward_m, b.disp_left_m);
     d.displacement_std_m = b.disp_sigma_m;
-  }  // else the defaults: zero displacement, std < 0 = unavailable
+    d.odometer_m = b.odometer_m;
+    d.odometer_variance_m2 = b.odometer_variance_m2;
+  } else {  // the defaults: zero displacement, std < 0 = unavailable; the odometer's epoch begins
+    d.odometer_variance_m2 = 0.0;
+  }
+  d.odometer_epoch = b.odometer_epoch;
   d.length_m = b.length_m;
   d.width_m = b.width_m;
   d.emitters = emitters;

@@ -361,11 +361,10 @@ TEST_F(PipelineTest, ThirtyPercentLossOfBeaconsAndSamplesStillGivesPosesMostOfTh
     std::cerr << "ego " << ego << ": coverage " << a.coverage << " -> " << b.coverage << ", window median error "
               << a.median_window_error_m << " -> " << b.median_window_error_m << " m\n";
     EXPECT_GE(b.coverage, 0.8) << ego;
-    // Bounded: half the window's poses within 0.5 m, less than half a lane's width, the least a
-    // pose must give to be of use. Known flaw, measured here: the loss makes that error 20x
-    // (1 cm -> 20 cm) because a lost beacon's displacement is missing from the odometry chain
-    // (each beacon carries only the displacement since the previous one) -- see the README.
-    EXPECT_LE(b.median_window_error_m, 0.5) << ego;
+    // Bounded: the beacons' odometer keeps the odometry whole across lost beacons (without it the
+    // median was 20 cm here); what the loss adds is fewer readings and headings interpolated over
+    // twice the beacon period at the turns' ends: measured +0.4 to +0.8 cm, bounded at +2 cm.
+    EXPECT_LE(b.median_window_error_m, a.median_window_error_m + 0.02) << ego;
   }
 }
 

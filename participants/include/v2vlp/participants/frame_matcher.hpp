@@ -34,11 +34,17 @@ struct BeaconData {
   double yaw_rate_deg_s = 327.67;           // msg::YAW_RATE_UNAVAILABLE_DEG_S
   Eigen::Vector2d displacement_m = Eigen::Vector2d::Zero();  // forward, left; body frame of the previous beacon
   double displacement_std_m = -1.0;         // < 0: no displacement available
+  // The displacements summed in world axes (the wire's odom_*): differences of two beacons of
+  // one epoch are the odometry between them even when beacons in between were lost.
+  Eigen::Vector2d odometer_m = Eigen::Vector2d::Zero();
+  double odometer_variance_m2 = -1.0;       // < 0: no odometer (msg::ODOMETER_UNAVAILABLE_M2)
+  std::uint32_t odometer_epoch = 0;
   double length_m = 102.3;                  // msg::VEHICLE_LENGTH_UNAVAILABLE_M
   double width_m = 6.2;                     // msg::VEHICLE_WIDTH_UNAVAILABLE_M
   std::vector<MountedEmitter> emitters;     // boresight_rad: yaw offset (CCW), converted at the wire
 
   bool displacement_available() const { return displacement_std_m >= 0.0; }
+  bool odometer_available() const { return odometer_variance_m2 >= 0.0; }
 };
 
 // A beacon for `vehicle` (its id, size and emitters) with the given state.
@@ -167,6 +173,11 @@ class FrameMatcher {
     Eigen::Vector2d odometry;
     std::uint64_t segment;  // 0: odometry unknown from here back to the previous beacon
     double variance;        // accumulated along the segment [m^2 per axis]
+    // The beacon's own odometer as sent (has_odometer false: none).
+    bool has_odometer = false;
+    Eigen::Vector2d odometer = Eigen::Vector2d::Zero();
+    double odometer_variance = 0.0;
+    std::uint32_t odometer_epoch = 0;
   };
   struct Station {
     std::deque<BeaconRecord> beacons;

@@ -52,6 +52,12 @@ struct Beacon {
   bool displacement_valid = false;
   double disp_forward_m = 0.0, disp_left_m = 0.0;
   double disp_sigma_m = 0.0;       // per component
+  // The displacements summed since the odometer's epoch began (the first beacon, and again after
+  // each teleport), each turned into world axes by the reported heading of the beacon it starts
+  // from: what a receiver differences when beacons are lost (the wire's odom_*).
+  Eigen::Vector2d odometer_m = Eigen::Vector2d::Zero();
+  double odometer_variance_m2 = 0.0;
+  std::uint32_t odometer_epoch = 0;
   double length_m = 0.0, width_m = 0.0;
 };
 
