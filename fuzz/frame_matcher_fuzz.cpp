@@ -8,7 +8,8 @@
 // Layout, repeated: op byte (op % 4: 0 beacon fields, 1 sample fields, 2 beacon CDR,
 // 3 sample CDR), then
 //   beacon fields: station u8 (% 4), time, heading, std, speed, yaw rate, fwd, left, disp std,
-//                  length, width (f64), n u8 (% 10) emitters of: led u8 (% 4), power, order, x, y,
+//                  odom east, odom north, odom variance (f64), odom epoch u8 (% 3), length,
+//                  width (f64), n u8 (% 10) emitters of: led u8 (% 4), power, order, x, y,
 //                  boresight_deg (f64)
 //   sample fields: rx u8 (% 4), detector u8 (% 2), tx u8 (% 4), led u8 (% 4), time, rss (f64)
 //   CDR:           length u16, payload bytes (encapsulation header first)
@@ -77,6 +78,10 @@ msg::Beacon beacon_fields(fuzz::Input& in) {
   b.disp_forward_m(in.f64());
   b.disp_left_m(in.f64());
   b.disp_std_m(in.f64());
+  b.odom_east_m(in.f64());
+  b.odom_north_m(in.f64());
+  b.odom_variance_m2(in.f64());
+  b.odom_epoch(in.u8() % 3);
   b.length_m(in.f64());
   b.width_m(in.f64());
   std::vector<msg::EmitterInfo> emitters(in.u8() % 10);

@@ -122,8 +122,9 @@ write("fleet_json", "truncated.json", fleet[:97])
 EMITTERS = [(0, 1.0, M, -2.25, 0.7, 180.0), (1, 1.0, M, -2.25, -0.7, 180.0)]
 
 
-def beacon_fields(station, t, hdg, disp=(0.0, 0.0), disp_std=0.01, emitters=EMITTERS):
-    out = u8(0, station) + f64(t, hdg, 0.5, 10.0, 0.0, disp[0], disp[1], disp_std, 4.5, 1.8) + u8(len(emitters))
+def beacon_fields(station, t, hdg, disp=(0.0, 0.0), disp_std=0.01, emitters=EMITTERS, odom=(0.0, 0.0, -1.0), epoch=0):
+    out = (u8(0, station) + f64(t, hdg, 0.5, 10.0, 0.0, disp[0], disp[1], disp_std) + f64(*odom) + u8(epoch)
+           + f64(4.5, 1.8) + u8(len(emitters)))
     for e in emitters:
         out += u8(e[0]) + f64(*e[1:])
     return out
@@ -141,7 +142,9 @@ def align(buf, n):
 
 def beacon_cdr(station, t, hdg, emitters=EMITTERS):
     body = u32(station)
-    body = align(body, 8) + f64(t, hdg, 0.5, 10.0, 0.0, 0.0, 0.0, 0.01, 4.5, 1.8) + u32(len(emitters))
+    # ... disp_std_m, odom east/north/variance (no odometer: -1), odom_epoch u32, length, width.
+    body = align(body, 8) + f64(t, hdg, 0.5, 10.0, 0.0, 0.0, 0.0, 0.01, 0.0, 0.0, -1.0) + u32(0)
+    body = align(body, 8) + f64(4.5, 1.8) + u32(len(emitters))
     for e in emitters:
         body = align(body, 4) + u32(e[0])
         body = align(body, 8) + f64(*e[1:])
@@ -177,6 +180,19 @@ bad = (beacon_fields(1, 0.0, 90.0) + beacon_fields(2, NAN, 90.0) + beacon_fields
        + sample_fields(1, 0, 2, 0, 0.09, 1e-7) + sample_fields(1, 0, 2, 0, 0.01, 1e-7)
        + sample_cdr(1, 0, 2, 0, 0.12, 1e-7)[:9] + u8(2, 3, 0) + b"\x00\x02\x00\x00")
 write("frame_matcher", "bad_fields.bin", bad)
+# The neighbour driving east with its odometer, the beacon at 0.1 s lost; then odometers that
+# are NaN, negative in variance, of another epoch, or beyond double's range.
+odo = b""
+for t, x in ((0.0, 0.0), (0.05, 1.0), (0.15, 3.0), (0.2, 4.0)):
+    odo += beacon_fields(1, t, 90.0) + beacon_fields(2, t, 90.0, (1.0, 0.0), 0.01 if t else -1.0, EMITTERS,
+                                                     (x, 0.0, 1e-4 * t), 1)
+    odo += sample_fields(1, 0, 2, 0, t, rss((7.75 - x, 0.7), math.pi, 0.0))
+odo += (beacon_fields(2, 0.25, 90.0, (1.0, 0.0), 0.01, EMITTERS, (NAN, 0.0, 1e-4), 1)
+        + beacon_fields(2, 0.3, 90.0, (1.0, 0.0), 0.01, EMITTERS, (6.0, 0.0, -5.0), 1)
+        + beacon_fields(2, 0.35, 90.0, (1.0, 0.0), 0.01, EMITTERS, (0.0, 0.0, 0.0), 2)
+        + beacon_fields(2, 0.4, 90.0, (1.0, 0.0), 0.01, EMITTERS, (1e308, -1e308, 1e308), 2)
+        + sample_fields(1, 0, 2, 0, 0.3, 1e-7) + sample_fields(1, 0, 2, 0, 0.38, 1e-7))
+write("frame_matcher", "odometer_with_loss.bin", odo)
 
 # ---- two_sample: flags, 4 channel numbers, [options], 6 measurement numbers, eps ------------
 K = k_const()
