@@ -65,8 +65,15 @@ struct WindowEstimator::Prepared {
   // Prior on the state block [prior_offset, dim): heading (with has_prior) and the nuisance
   // states. Residual = prior_sqrt_info * (state block - mean); mean (prior_mean, 0, ..., 0).
   int prior_offset = 3;
-  Eigen::MatrixXd prior_sqrt_info;
+  using PriorMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDim, kMaxDim>;
+  PriorMat prior_sqrt_info;
+  PriorMat prior_info;           // prior_sqrt_info^T prior_sqrt_info, formed once per call
+  PriorMat nuisance_prior_info;  // the nuisance states' marginal prior information (no heading prior)
   int prior_rows() const { return static_cast<int>(prior_sqrt_info.rows()); }
+  // The weighted Jacobian and residuals of one linearisation (rows x dim), kept for the call:
+  // J^T J as one product is several times faster than a rank update per reading.
+  mutable Eigen::MatrixXd jacobian;
+  mutable Eigen::VectorXd residuals;
 };
 
 namespace {
@@ -74,6 +81,15 @@ namespace {
 constexpr double kHalfPi = kPi / 2;
 using StateVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, WindowEstimator::Prepared::kMaxDim, 1>;
 using GradRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, WindowEstimator::Prepared::kMaxDim>;
+// Normal equations of run-time size on the stack: a window update allocates nothing per iteration.
+using NormalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, WindowEstimator::Prepared::kMaxDim,
+                                WindowEstimator::Prepared::kMaxDim>;
+
+void symmetrise_from_lower(NormalMat& h) {
+  const Eigen::Index n = h.rows();
+  for (Eigen::Index j = 1; j < n; ++j)
+    for (Eigen::Index i = 0; i < j; ++i) h(i, j) = h(j, i);
+}
 
 Eigen::Matrix2d rot(double a) {
   const double c = std::cos(a), s = std::sin(a);
@@ -168,8 +184,8 @@ double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st,
 }
 
 // The prior's residuals at a state (heading wrapped).
-Eigen::VectorXd prior_residuals(const WindowEstimator::Prepared& p, const StateVec& x) {
-  Eigen::VectorXd e = x.segment(p.prior_offset, p.dim() - p.prior_offset);
+StateVec prior_residuals(const WindowEstimator::Prepared& p, const StateVec& x) {
+  StateVec e = x.segment(p.prior_offset, p.dim() - p.prior_offset);
   if (p.has_prior) e[0] = wrap_pi(e[0] - p.prior_mean);
   return p.prior_sqrt_info * e;
 }
@@ -241,42 +257,65 @@ double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double
   return c;
 }
 
+// The robust residuals linearised at a full state: their cost, and the normal equations
+// J^T J, J^T r (prior included).
+struct Linearisation {
+  double cost = 0.0;
+  NormalMat h;
+  StateVec b;
+};
+
+void linearise(const WindowEstimator::Prepared& p, const StateVec& x, double huber, Linearisation* out) {
+  const int n = p.dim();
+  const auto m = static_cast<Eigen::Index>(p.rows.size());
+  Eigen::MatrixXd& jac = p.jacobian;
+  Eigen::VectorXd& res = p.residuals;
+  jac.resize(m, n);
+  res.resize(m);
+  double c = 0.0;
+  const StateTrig st(x, p);
+  GradRow g;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto& r = p.rows[static_cast<std::size_t>(i)];
+    double s;
+    robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &res[i], &s);
+    c += res[i] * res[i];
+    jac.row(i) = g * (s / r.sigma);
+  }
+  out->h.setZero(n, n);
+  out->h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+  symmetrise_from_lower(out->h);
+  out->b.noalias() = jac.transpose() * res;
+  if (p.prior_rows() > 0) {
+    const int k = n - p.prior_offset;
+    const StateVec e = prior_residuals(p, x);
+    out->h.bottomRightCorner(k, k) += p.prior_info;
+    out->b.tail(k) += p.prior_sqrt_info.transpose() * e;
+    c += e.squaredNorm();
+  }
+  out->cost = c;
+}
+
 // Levenberg-Marquardt on the full state (pose and nuisance) from a pose fit or a start, on the
 // normal equations of the robust residuals. Damped, because one photodiode behind a car in a
 // queue leaves a long curved valley (lateral offset against relative heading, bent by the
 // heading polynomials' states): undamped Gauss-Newton steps overshoot along it, and halving
-// them stalls short of the minimum.
+// them stalls short of the minimum. A trial is linearised as it is evaluated: most are taken,
+// and their normal equations are the next iteration's.
 StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, double huber, int* evaluations) {
   constexpr int kMaxIterations = 30;
   constexpr double kMinDamping = 1e-9, kMaxDamping = 1e9;
-  double cost = robust_cost(p, x, huber);
   double damping = 1e-6;  // relative to the diagonal of the normal equations
-  const int n = p.dim();
+  Linearisation at, trial_at;
+  linearise(p, x, huber, &at);
+  ++*evaluations;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
-    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
-    const StateTrig st(x, p);
-    GradRow g;
-    for (const auto& r : p.rows) {
-      double out, s;
-      robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &out, &s);
-      const GradRow gr = g * (s / r.sigma);
-      h.selfadjointView<Eigen::Lower>().rankUpdate(gr.transpose());
-      b += gr.transpose() * out;
-    }
-    h = h.selfadjointView<Eigen::Lower>();
-    if (p.prior_rows() > 0) {
-      const int k = n - p.prior_offset;
-      h.bottomRightCorner(k, k) += p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
-      b.tail(k) += p.prior_sqrt_info.transpose() * prior_residuals(p, x);
-    }
-    ++*evaluations;
     bool stepped = false, converged = false;
     while (damping <= kMaxDamping) {
-      Eigen::MatrixXd a = h;
-      a.diagonal() += damping * h.diagonal();
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
-      const Eigen::VectorXd delta = -ldlt.solve(b);
+      NormalMat a = at.h;
+      a.diagonal() += damping * at.h.diagonal();
+      const Eigen::LDLT<NormalMat> ldlt(a);
+      const StateVec delta = -ldlt.solve(at.b);
       if (ldlt.info() != Eigen::Success || !delta.allFinite()) {
         damping *= 10.0;
         continue;
@@ -287,12 +326,12 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
         break;
       }
       const StateVec trial = x + delta;
-      const double c = robust_cost(p, trial, huber);
+      linearise(p, trial, huber, &trial_at);
       ++*evaluations;
-      if (c < cost) {
-        converged = cost - c <= 1e-12 * cost;  // nothing left to gain
+      if (trial_at.cost < at.cost) {
+        converged = at.cost - trial_at.cost <= 1e-12 * at.cost;  // nothing left to gain
         x = trial;
-        cost = c;
+        std::swap(at, trial_at);
         damping = std::max(kMinDamping, damping / 10.0);
         stepped = true;
         break;
@@ -307,32 +346,30 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
 // Information matrix J^T J of the normalised (non-robust) residuals at x, and their chi-square.
 // light (optional): the same without the prior on the heading (the nuisance states' own prior
 // kept), for the heading information that the light carries.
-Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2,
-                            Eigen::MatrixXd* light = nullptr) {
+NormalMat information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2, NormalMat* light = nullptr) {
   const int n = p.dim();
-  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+  const auto m = static_cast<Eigen::Index>(p.rows.size());
+  Eigen::MatrixXd& jac = p.jacobian;
+  jac.resize(m, n);
   double c = 0.0;
   GradRow g;
   const StateTrig st(x, p);
-  for (const auto& r : p.rows) {
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const auto& r = p.rows[static_cast<std::size_t>(i)];
     const double res = (predict_row(r, st, &g) - r.z) / r.sigma;
     c += res * res;
-    const GradRow gn = g / r.sigma;
-    h.selfadjointView<Eigen::Lower>().rankUpdate(gn.transpose());
+    jac.row(i) = g / r.sigma;
   }
-  h = h.selfadjointView<Eigen::Lower>();
+  NormalMat h = NormalMat::Zero(n, n);
+  h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+  symmetrise_from_lower(h);
   if (light) *light = h;
   if (p.prior_rows() > 0) {
     c += prior_residuals(p, x).squaredNorm();
     const int k = n - p.prior_offset;
-    const Eigen::MatrixXd prior_info = p.prior_sqrt_info.transpose() * p.prior_sqrt_info;
-    h.bottomRightCorner(k, k) += prior_info;
+    h.bottomRightCorner(k, k) += p.prior_info;
     const int kn = n - 3;  // nuisance states
-    if (light && kn > 0) {
-      // Their marginal prior: the nuisance block of the prior covariance, inverted.
-      const Eigen::MatrixXd nuisance_cov = prior_info.inverse().bottomRightCorner(kn, kn);
-      light->bottomRightCorner(kn, kn) += nuisance_cov.inverse();
-    }
+    if (light && kn > 0) light->bottomRightCorner(kn, kn) += p.nuisance_prior_info;
   }
   if (chi2) *chi2 = c;
   return h;
@@ -343,15 +380,15 @@ Eigen::MatrixXd information(const WindowEstimator::Prepared& p, const StateVec& 
 // smallest eigenvalue is 1 for independent directions and 0 when one direction is a combination
 // of the others. Below 1e-10 the weakest combination is known 1e5 times worse than the axes
 // suggest: no fix at all.
-std::optional<Eigen::MatrixXd> invert_information(const Eigen::MatrixXd& h) {
-  const Eigen::VectorXd diag = h.diagonal();
+std::optional<NormalMat> invert_information(const NormalMat& h) {
+  const StateVec diag = h.diagonal();
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
-  const Eigen::VectorXd s = diag.cwiseSqrt().cwiseInverse();
-  const Eigen::MatrixXd normalised = s.asDiagonal() * h * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(normalised);
+  const StateVec s = diag.cwiseSqrt().cwiseInverse();
+  const NormalMat normalised = s.asDiagonal() * h * s.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
   if (!(es.eigenvalues().minCoeff() > 1e-10)) return std::nullopt;
-  const Eigen::MatrixXd inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
-  return Eigen::MatrixXd(s.asDiagonal() * inv_n * s.asDiagonal());
+  const NormalMat inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  return NormalMat(s.asDiagonal() * inv_n * s.asDiagonal());
 }
 
 // The prior on [heading, ego c_1.., neighbour c_1..]. Each is a linear map of the polynomial
@@ -407,14 +444,31 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
 
 // The full prior: the compasses' (above), then the odometry modes, independent of them with unit
 // variance each (their basis carries the walk's scale).
+// Its information, and the nuisance states' marginal information (the heading prior left out),
+// are formed here once per window, block by block (the odometry block is the identity).
 void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
   build_compass_prior(problem, p);
-  if (p->no == 0) return;
-  const int c = p->prior_rows(), k = 2 * p->no;
-  Eigen::MatrixXd info = Eigen::MatrixXd::Zero(c + k, c + k);
-  info.topLeftCorner(c, c) = p->prior_sqrt_info;
-  info.bottomRightCorner(k, k).setIdentity();
-  p->prior_sqrt_info = std::move(info);
+  const int c = p->prior_rows(), k = 2 * p->no, kc = p->ne + p->nn;
+  using PriorMat = WindowEstimator::Prepared::PriorMat;
+  if (k > 0) {
+    PriorMat info = PriorMat::Zero(c + k, c + k);
+    info.topLeftCorner(c, c) = p->prior_sqrt_info;
+    info.bottomRightCorner(k, k).setIdentity();
+    p->prior_sqrt_info = info;
+  }
+  p->prior_info = PriorMat::Zero(c + k, c + k);
+  p->nuisance_prior_info = PriorMat::Zero(kc + k, kc + k);
+  if (c > 0) {
+    const PriorMat compass = p->prior_sqrt_info.topLeftCorner(c, c).transpose() * p->prior_sqrt_info.topLeftCorner(c, c);
+    p->prior_info.topLeftCorner(c, c) = compass;
+    if (kc > 0) {
+      // With a heading prior its row comes first: the nuisance block of the compass covariance, inverted.
+      p->nuisance_prior_info.topLeftCorner(kc, kc) =
+          c > kc ? PriorMat(PriorMat(compass.inverse()).bottomRightCorner(kc, kc)).inverse() : compass;
+    }
+  }
+  p->prior_info.bottomRightCorner(k, k).setIdentity();
+  p->nuisance_prior_info.bottomRightCorner(k, k).setIdentity();
 }
 
 // What the odometry modes leave of the walk, as extra noise of each reading at state x: its
@@ -785,22 +839,21 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
-  Eigen::MatrixXd h_light;
+  NormalMat h_light;
   add_odometry_remainder(&prep, best.x);
-  const Eigen::MatrixXd h = information(prep, best.x, nullptr, &h_light);
+  const NormalMat h = information(prep, best.x, nullptr, &h_light);
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
     // the heading prior left out; every other state (position, nuisance) marginalised.
-    std::vector<int> others;
-    for (int i = 0; i < dim; ++i)
-      if (i != 2) others.push_back(i);
-    Eigen::MatrixXd hoo(dim - 1, dim - 1);
-    Eigen::VectorXd hoh(dim - 1);
+    // Heading moved last: others = the leading dim - 1 rows and columns.
+    NormalMat hoo(dim - 1, dim - 1);
+    StateVec hoh(dim - 1);
+    const auto other = [](int i) { return i < 2 ? i : i + 1; };
     for (int a = 0; a < dim - 1; ++a) {
-      hoh[a] = h_light(others[static_cast<std::size_t>(a)], 2);
-      for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(others[static_cast<std::size_t>(a)], others[static_cast<std::size_t>(b)]);
+      hoh[a] = h_light(other(a), 2);
+      for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(other(a), other(b));
     }
-    const Eigen::FullPivLU<Eigen::MatrixXd> lu(hoo);
+    const Eigen::FullPivLU<NormalMat> lu(hoo);
     if (lu.isInvertible()) res.heading_information_from_light = std::max(0.0, h_light(2, 2) - hoh.dot(lu.solve(hoh)));
   }
   const auto cov = invert_information(h);
