@@ -5,6 +5,8 @@
 // odometry's random walk (4 + 8 states, as the localization service runs it).
 #include <benchmark/benchmark.h>
 
+#include <memory>
+
 #include "../localization/tests/window_sim.hpp"
 
 namespace {
@@ -61,6 +63,68 @@ void BM_WindowUpdateColdStart(benchmark::State& state) {
   state.counters["readings"] = static_cast<double>(f.p.observations.size());
 }
 BENCHMARK(BM_WindowUpdateColdStart)->ArgsProduct({{0, 1}, {0, 1, 2}})->ArgNames({"multiface", "nuisance"})->Unit(benchmark::kMicrosecond);
+
+// The tracker's update as the service runs it: each window slides by step samples (1: every
+// sample, 10: the service's 0.1 s update period) over one drive with the service's noise
+// (receiver, compasses, odometry), and is started from the previous result carried by the
+// odometry (WindowEstimator::update). The windows and their trajectories are built beforehand;
+// only the update is timed, cycling through 50 windows.
+void BM_WindowTrackSliding(benchmark::State& state) {
+  const bool multiface = state.range(0) != 0;
+  const int nuisance = static_cast<int>(state.range(1)), step = static_cast<int>(state.range(2));
+  const Scene s = Fixture::make(multiface);
+  Rng rng(1);
+  const auto noise = testing::default_noise_night();
+  const double white = deg_to_rad(0.5);
+  const CompassNoise compass(0.0, white, rng);
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  const double per_sample = odometry.odometry_sigma_m(s.sample_period);
+  constexpr int kWindows = 51;
+  const auto windows = testing::sliding_windows(s, kWindows, step, &noise, &rng, nuisance >= 1 ? &compass : nullptr,
+                                                nuisance >= 2 ? &odometry : nullptr);
+  const WindowEstimator est(s.ego, noise);
+  struct Window {
+    LocalTrajectory ego, nb;
+    WindowProblem p;
+  };
+  std::vector<std::unique_ptr<Window>> ws;
+  for (const auto& w : windows) {
+    auto x = std::make_unique<Window>(Window{LocalTrajectory(w.ego_beacons, w.t_ref), LocalTrajectory(w.nb_beacons, w.t_ref), {}});
+    x->p.neighbour = &s.neighbour;
+    x->p.ego_motion = &x->ego;
+    x->p.neighbour_motion = &x->nb;
+    x->p.observations = w.observations;
+    x->p.reference_time_s = w.t_ref;
+    x->p.heading_prior_mean = w.truth.heading;
+    x->p.heading_prior_sigma = deg_to_rad(0.5);
+    x->p.compass_white_sigma = nuisance >= 1 ? white : 0.0;
+    x->p.odometry_variance_rate = nuisance >= 2 ? 2.0 * per_sample * per_sample / s.sample_period : 0.0;
+    ws.push_back(std::move(x));
+  }
+  // Each window's carried start from the previous window's result (as the service keeps it).
+  std::vector<WindowEstimator::Carried> carried(ws.size());
+  WindowEstimator::Result previous = est.estimate(ws[0]->p, {windows[0].truth});
+  for (std::size_t i = 1; i < ws.size(); ++i) {
+    carried[i].state = carry_relative_state(previous.state, windows[i - 1].t_ref, ws[i]->ego, ws[i]->nb);
+    carried[i].nuisance = previous.nuisance;
+    previous = est.update(ws[i]->p, carried[i]);
+  }
+  std::size_t i = 1;
+  int tracked = 0, updates = 0;
+  for (auto _ : state) {
+    const auto r = est.update(ws[i]->p, carried[i]);
+    tracked += r.tracked ? 1 : 0;
+    ++updates;
+    benchmark::DoNotOptimize(r);
+    i = i + 1 < ws.size() ? i + 1 : 1;
+  }
+  state.counters["readings"] = static_cast<double>(ws[1]->p.observations.size());
+  state.counters["tracked"] = static_cast<double>(tracked) / std::max(1, updates);
+}
+BENCHMARK(BM_WindowTrackSliding)
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {1, 10}})
+    ->ArgNames({"multiface", "nuisance", "step"})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_TrajectoryFromBeacons(benchmark::State& state) {
   Fixture f(false);

@@ -74,7 +74,18 @@ struct WindowEstimator::Prepared {
   // J^T J as one product is several times faster than a rank update per reading.
   mutable Eigen::MatrixXd jacobian;
   mutable Eigen::VectorXd residuals;
+  mutable Eigen::VectorXd huber_scale;
 };
+
+RelativeState carry_relative_state(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
+                                   const LocalTrajectory& neighbour) {
+  const Pose2 e = ego.relative_pose(t_prev), n = neighbour.relative_pose(t_prev);
+  const Eigen::Vector2d position = e.to_world(at_prev.position);  // neighbour at t_prev, ego frame at t_ref
+  RelativeState s;
+  s.heading = wrap_pi(e.yaw + at_prev.heading - n.yaw);
+  s.position = position - Pose2{Eigen::Vector2d::Zero(), s.heading}.to_world(n.position);
+  return s;
+}
 
 namespace {
 
@@ -343,36 +354,88 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
   return x;
 }
 
-// Information matrix J^T J of the normalised (non-robust) residuals at x, and their chi-square.
-// light (optional): the same without the prior on the heading (the nuisance states' own prior
-// kept), for the heading information that the light carries.
-NormalMat information(const WindowEstimator::Prepared& p, const StateVec& x, double* chi2, NormalMat* light = nullptr) {
+// Information matrix J^T J of the normalised (non-robust) residuals of the readings at x, the
+// prior left out (with_prior adds it).
+NormalMat information(const WindowEstimator::Prepared& p, const StateVec& x) {
   const int n = p.dim();
   const auto m = static_cast<Eigen::Index>(p.rows.size());
   Eigen::MatrixXd& jac = p.jacobian;
   jac.resize(m, n);
-  double c = 0.0;
   GradRow g;
   const StateTrig st(x, p);
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto& r = p.rows[static_cast<std::size_t>(i)];
-    const double res = (predict_row(r, st, &g) - r.z) / r.sigma;
-    c += res * res;
+    predict_row(r, st, &g);
     jac.row(i) = g / r.sigma;
   }
   NormalMat h = NormalMat::Zero(n, n);
   h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
   symmetrise_from_lower(h);
-  if (light) *light = h;
-  if (p.prior_rows() > 0) {
-    c += prior_residuals(p, x).squaredNorm();
-    const int k = n - p.prior_offset;
-    h.bottomRightCorner(k, k) += p.prior_info;
-    const int kn = n - 3;  // nuisance states
-    if (light && kn > 0) light->bottomRightCorner(kn, kn) += p.nuisance_prior_info;
-  }
-  if (chi2) *chi2 = c;
   return h;
+}
+
+NormalMat with_prior(const WindowEstimator::Prepared& p, NormalMat h) {
+  const int k = p.dim() - p.prior_offset;
+  if (p.prior_rows() > 0) h.bottomRightCorner(k, k) += p.prior_info;
+  return h;
+}
+
+// A tracker's linearisation at x: each reading's noise takes the odometry remainder at x (as
+// the full procedure's final evaluation does), then the readings' information (non-robust), the
+// robust normal equations with the prior, and the chi-square and cost of the result.
+struct TrackLinearisation {
+  NormalMat information;  // the readings' J^T J, no prior, no robust loss
+  NormalMat h;            // robust J^T J with the prior
+  StateVec b;
+  double chi2 = 0.0, cost = 0.0;
+};
+
+void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double huber, TrackLinearisation* out) {
+  const int n = p.dim();
+  const auto m = static_cast<Eigen::Index>(p.rows.size());
+  Eigen::MatrixXd& jac = p.jacobian;
+  Eigen::VectorXd& res = p.residuals;
+  Eigen::VectorXd& scale = p.huber_scale;
+  jac.resize(m, n);
+  res.resize(m);
+  scale.resize(m);
+  double chi2 = 0.0, log_det = 0.0;
+  bool robust_rows = false;
+  const StateTrig st(x, p);
+  GradRow g;
+  for (Eigen::Index i = 0; i < m; ++i) {
+    auto& r = p.rows[static_cast<std::size_t>(i)];
+    const double predicted = predict_row(r, st, &g);
+    if (r.odometry_remainder > 0.0) {
+      r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + r.odometry_remainder * g.head<2>().squaredNorm());
+      log_det += 2.0 * std::log(r.sigma / r.sigma_reading);
+    }
+    const double e = (predicted - r.z) / r.sigma;
+    chi2 += e * e;
+    double rr;
+    robust(e, huber, &rr, &scale[i]);
+    robust_rows = robust_rows || scale[i] != 1.0;
+    jac.row(i) = g / r.sigma;
+    res[i] = scale[i] * rr;  // d(rr)/dx = scale de/dx: the robust gradient is J^T (scale rr)
+  }
+  out->information.setZero(n, n);
+  out->information.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+  symmetrise_from_lower(out->information);
+  out->h = out->information;
+  if (robust_rows) {
+    for (Eigen::Index i = 0; i < m; ++i)
+      if (scale[i] != 1.0) out->h.noalias() += (scale[i] * scale[i] - 1.0) * jac.row(i).transpose() * jac.row(i);
+  }
+  out->b.noalias() = jac.transpose() * res;
+  if (p.prior_rows() > 0) {
+    const int k = n - p.prior_offset;
+    const StateVec e = prior_residuals(p, x);
+    out->h.bottomRightCorner(k, k) += p.prior_info;
+    out->b.tail(k) += p.prior_sqrt_info.transpose() * e;
+    chi2 += e.squaredNorm();
+  }
+  out->chi2 = chi2;
+  out->cost = chi2 + log_det;
 }
 
 // Inverse of a symmetric information matrix, or nullopt when it is (numerically) singular. The
@@ -389,6 +452,36 @@ std::optional<NormalMat> invert_information(const NormalMat& h) {
   if (!(es.eigenvalues().minCoeff() > 1e-10)) return std::nullopt;
   const NormalMat inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
   return NormalMat(s.asDiagonal() * inv_n * s.asDiagonal());
+}
+
+// From the readings' information at the minimum: the covariance of x, y, heading and the heading
+// information carried by the light. False (the result degenerate) when the information is singular.
+bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_readings, WindowEstimator::Result* res) {
+  const int dim = p.dim();
+  {
+    // The heading's information from the light: the readings and the nuisance states' own prior,
+    // the heading prior left out; every other state (position, nuisance) marginalised.
+    NormalMat h_light = h_readings;
+    if (dim > 3) h_light.bottomRightCorner(dim - 3, dim - 3) += p.nuisance_prior_info;
+    // Heading moved last: others = the leading dim - 1 rows and columns.
+    NormalMat hoo(dim - 1, dim - 1);
+    StateVec hoh(dim - 1);
+    const auto other = [](int i) { return i < 2 ? i : i + 1; };
+    for (int a = 0; a < dim - 1; ++a) {
+      hoh[a] = h_light(other(a), 2);
+      for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(other(a), other(b));
+    }
+    const Eigen::FullPivLU<NormalMat> lu(hoo);
+    if (lu.isInvertible()) res->heading_information_from_light = std::max(0.0, h_light(2, 2) - hoh.dot(lu.solve(hoh)));
+  }
+  const auto cov = invert_information(with_prior(p, h_readings));
+  if (!cov) {
+    res->status = WindowEstimator::Status::degenerate;
+    res->message = "the readings do not determine the pose (singular information matrix)";
+    return false;
+  }
+  res->covariance = cov->topLeftCorner<3, 3>();
+  return true;
 }
 
 // The prior on [heading, ego c_1.., neighbour c_1..]. Each is a linear map of the polynomial
@@ -520,6 +613,11 @@ WindowEstimator::WindowEstimator(const VehicleConfig& ego, const ShotThermalPara
   if (options.odometry_modes < 0 || options.odometry_modes > Prepared::kMaxOdometryModes)
     throw std::invalid_argument("WindowEstimator::Options::odometry_modes must be in [0, " +
                                 std::to_string(Prepared::kMaxOdometryModes) + "]");
+  if (options.track_max_linearisations < 1)
+    throw std::invalid_argument("WindowEstimator::Options::track_max_linearisations must be >= 1");
+  if (!(options.track_max_step_sigmas > 0.0) || !(options.track_max_chi2_sigmas > 0.0) ||
+      !(options.track_converged_sigmas > 0.0))
+    throw std::invalid_argument("WindowEstimator::Options::track_*_sigmas must be > 0");
   if (ego.detectors.empty()) throw std::invalid_argument("WindowEstimator: the ego vehicle has no detectors");
   for (const auto& d : ego.detectors) {
     d.detector.validate();
@@ -719,9 +817,135 @@ Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const Relati
   const StateTrig st(x, p);
   for (auto& r : p.rows) r.z = predict_row(r, st, nullptr);
   add_odometry_remainder(&p, x);
-  const auto inv = invert_information(information(p, x, nullptr));
+  const auto inv = invert_information(with_prior(p, information(p, x)));
   return inv ? Eigen::Matrix3d(inv->topLeftCorner<3, 3>())
              : Eigen::Matrix3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()).asDiagonal());
+}
+
+namespace {
+
+// The nuisance states at x as a tracker carries them (Result::Nuisance).
+WindowEstimator::Result::Nuisance nuisance_at(const WindowProblem& problem, const WindowEstimator::Prepared& p,
+                                              const StateVec& x) {
+  WindowEstimator::Result::Nuisance n;
+  n.reference_time_s = problem.reference_time_s;
+  const auto corrected = [&](const LocalTrajectory& t, int offset, int states) {
+    const Eigen::VectorXd& c = t.heading_coefficients();
+    Eigen::VectorXd h = c.tail(c.size() - 1);
+    for (int j = 0; j < states; ++j) h[j] += x[offset + j];
+    return h;
+  };
+  n.ego_heading = corrected(*problem.ego_motion, 3, p.ne);
+  n.neighbour_heading = corrected(*problem.neighbour_motion, 3 + p.ne, p.nn);
+  n.odometry_modes = x.tail(2 * p.no);
+  return n;
+}
+
+// The carried nuisance states into x: each heading polynomial shifted to the new reference time
+// (c'_j = sum_i>=j c_i C(i, j) dt^(i-j)), less the new fit's coefficients.
+void carry_nuisance(const WindowProblem& problem, const WindowEstimator::Prepared& p,
+                    const WindowEstimator::Result::Nuisance& n, StateVec* x) {
+  const double dt = problem.reference_time_s - n.reference_time_s;
+  if (!std::isfinite(dt)) return;
+  const auto into = [&](const Eigen::VectorXd& previous, const LocalTrajectory& t, int offset, int states) {
+    if (previous.size() == 0) return;  // nothing carried: the states start at zero
+    const Eigen::VectorXd& fit = t.heading_coefficients();
+    for (int j = 1; j <= states; ++j) {
+      double shifted = 0.0, binomial = 1.0, power = 1.0;  // C(i, j) and dt^(i - j), from i = j up
+      for (int i = j; i <= previous.size(); ++i) {
+        shifted += previous[i - 1] * binomial * power;
+        binomial = binomial * (i + 1) / (i + 1 - j);
+        power *= dt;
+      }
+      (*x)[offset + j - 1] = shifted - fit[j];
+    }
+  };
+  into(n.ego_heading, *problem.ego_motion, 3, p.ne);
+  into(n.neighbour_heading, *problem.neighbour_motion, 3 + p.ne, p.nn);
+  if (n.odometry_modes.size() == 2 * p.no) x->tail(2 * p.no) = n.odometry_modes;
+}
+
+// The fields of a result that the readings and the model fix, whatever the fit.
+void describe_window(const WindowEstimator::Prepared& prep, WindowEstimator::Result* res) {
+  const int dim = prep.dim();
+  res->nuisance_states = dim - 3;
+  res->heading_prior_sigma = prep.prior_sigma;
+  res->observations_used = static_cast<int>(prep.rows.size());
+  res->degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
+}
+
+}  // namespace
+
+WindowEstimator::Result WindowEstimator::update(const WindowProblem& problem, const Carried& carried) const {
+  std::vector<RelativeState> starts{carried.state};
+  starts.insert(starts.end(), carried.alternatives.begin(), carried.alternatives.end());
+  Result res;
+  Prepared prep = prepare(problem, &res.message);
+  if (prep.rows.empty()) {
+    res.status = Status::no_observations;
+    return res;
+  }
+  describe_window(prep, &res);
+  // An ambiguous previous result keeps the full search: both minima stay visible.
+  if (carried.alternatives.empty()) {
+    Result tracked = res;
+    if (track(problem, prep, carried, &tracked)) return tracked;
+    res.evaluations = tracked.evaluations;
+    for (auto& r : prep.rows) r.sigma = r.sigma_reading;  // the search starts from the readings' own noise
+  }
+  return search(problem, prep, starts, std::move(res));
+}
+
+// Gauss-Newton on the full state from the carried one. Each step must be shorter than the last
+// (in the information metric): from inside the minimum's basin it converges about
+// quadratically, so a step that does not shrink means a start that is not this window's minimum.
+// It stops once the step just taken (and applied) is below track_converged_sigmas: the steps
+// contract by 0.02-0.07 each here (the residuals are not zero), so what is left is ~1e-3 sigma.
+bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const {
+  const int dim = prep.dim();
+  StateVec x = state_vector(carried.state, dim);
+  carry_nuisance(problem, prep, carried.nuisance, &x);
+  if (!x.allFinite()) return false;
+  TrackLinearisation at;
+  double last_step = std::numeric_limits<double>::infinity();
+  bool converged = false;
+  for (int k = 0; k < options_.track_max_linearisations && !converged; ++k) {
+    track_linearise(prep, x, options_.huber_threshold, &at);
+    ++res->evaluations;
+    const Eigen::LDLT<NormalMat> ldlt(at.h);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+    const StateVec delta = -ldlt.solve(at.b);
+    const double step = std::sqrt(delta.dot(at.h * delta));  // in standard deviations of the fit
+    if (!delta.allFinite() || !(step < last_step)) return false;
+    if (k == 0) {
+      // The jump test is on the pose alone, against its marginal covariance: the nuisance states
+      // of consecutive windows differ by their own sigma (one compass reading in, one out moves
+      // the polynomial fits), and they are nearly linear, so Gauss-Newton takes that in stride.
+      const NormalMat pose_cov = ldlt.solve(NormalMat::Identity(dim, 3)).topRows(3);
+      const Eigen::Vector3d d = delta.head<3>();
+      const double pose_step2 = d.dot(Eigen::Matrix3d(pose_cov).ldlt().solve(d));
+      if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;
+    }
+    // The step is applied: what it leaves is far below the fit's precision, and the chi-square
+    // and information at its start are the minimum's to within its square.
+    x += delta;
+    converged = step <= options_.track_converged_sigmas;
+    last_step = step;
+  }
+  if (!converged) return false;
+  x[2] = wrap_pi(x[2]);
+  if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) return false;
+  const double dof = res->degrees_of_freedom;
+  if (!(dof > 0.0 && at.chi2 <= dof + options_.track_max_chi2_sigmas * std::sqrt(2.0 * dof))) return false;
+  res->state.position = x.head<2>();
+  res->state.heading = x[2];
+  res->chi2 = at.chi2;
+  res->cost = at.cost;
+  res->nuisance = nuisance_at(problem, prep, x);
+  if (!report_information(prep, at.information, res)) return false;  // the search reports it
+  res->status = Status::ok;
+  res->tracked = true;
+  return true;
 }
 
 WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts_in) const {
@@ -731,11 +955,13 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
     res.status = Status::no_observations;
     return res;
   }
+  describe_window(prep, &res);
+  return search(problem, prep, starts_in, std::move(res));
+}
+
+WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Prepared& prep,
+                                                const std::vector<RelativeState>& starts_in, Result res) const {
   const int dim = prep.dim();
-  res.nuisance_states = dim - 3;
-  res.heading_prior_sigma = prep.prior_sigma;
-  res.observations_used = static_cast<int>(prep.rows.size());
-  res.degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
   std::vector<RelativeState> starts = starts_in;
   const bool given_starts = !starts_in.empty();
   if (starts.empty()) {
@@ -839,30 +1065,9 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
         (m.x.head<2>() - best.x.head<2>()).norm() > options_.ambiguity_separation_m)
       res.alternatives.push_back({m.x.head<2>(), m.x[2]});
   }
-  NormalMat h_light;
   add_odometry_remainder(&prep, best.x);
-  const NormalMat h = information(prep, best.x, nullptr, &h_light);
-  {
-    // The heading's information from the light: the readings and the nuisance states' own prior,
-    // the heading prior left out; every other state (position, nuisance) marginalised.
-    // Heading moved last: others = the leading dim - 1 rows and columns.
-    NormalMat hoo(dim - 1, dim - 1);
-    StateVec hoh(dim - 1);
-    const auto other = [](int i) { return i < 2 ? i : i + 1; };
-    for (int a = 0; a < dim - 1; ++a) {
-      hoh[a] = h_light(other(a), 2);
-      for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(other(a), other(b));
-    }
-    const Eigen::FullPivLU<NormalMat> lu(hoo);
-    if (lu.isInvertible()) res.heading_information_from_light = std::max(0.0, h_light(2, 2) - hoh.dot(lu.solve(hoh)));
-  }
-  const auto cov = invert_information(h);
-  if (!cov) {
-    res.status = Status::degenerate;
-    res.message = "the readings do not determine the pose (singular information matrix)";
-    return res;
-  }
-  res.covariance = cov->topLeftCorner<3, 3>();
+  res.nuisance = nuisance_at(problem, prep, best.x);
+  if (!report_information(prep, information(prep, best.x), &res)) return res;
   if (!best.converged) {
     res.status = Status::not_converged;
     res.message = "Levenberg-Marquardt stopped at its evaluation limit";

@@ -699,3 +699,211 @@ TEST(WindowCramerRao, ReproducesTheDesignNoteTable) {
 
 }  // namespace
 }  // namespace v2vlp
+
+namespace v2vlp {
+namespace {
+
+// ---- Tracking (WindowEstimator::update) ----
+//
+// A tracker's windows slide over one drive (readings and beacon noise drawn once), each started
+// from the previous result carried by the odometry, as the localization service does. The fast
+// path must give what the full procedure from the same start gives, and fall back to it when the
+// carried state is not this window's minimum.
+
+// The fast path stops once its last (applied) Gauss-Newton step is below 0.01 standard deviation
+// of the fit; the steps contract by <= 0.1 each, so it is ~1e-3 sd from the exact minimum, and
+// the full procedure (LM, stopped at 1 um / 1 urad) ~1e-4 sd. 1e-2 sd is what the stop criterion
+// allows, with the full procedure's own error on top: a difference a hundred times below the
+// estimate's own uncertainty.
+constexpr double kTrackStateTolSd = 1e-2;
+// The covariance is the inverse information at points ~1e-3 sd apart (and with the odometry
+// remainder at each): it changes with the readings' gradients over that distance, ~1e-4
+// relative in the drives here; 1e-2 (Frobenius, relative) bounds it with margin.
+constexpr double kTrackCovarianceTolRel = 1e-2;
+// chi-square at points ~1e-3 sd from the minimum differs from it by the step's square.
+constexpr double kTrackChi2Tol = 1e-2;
+
+struct TrackDrive {
+  const char* name;
+  Scene scene;
+  int windows, step_samples;
+};
+
+// Drives with the service's noise: night receiver, compasses 0.5 deg white, odometry issue 6's.
+struct TrackCounts {
+  int windows = 0, tracked = 0;
+};
+
+void check_drive(const TrackDrive& d, Rng& rng, TrackCounts* counts) {
+  const auto noise = testing::default_noise_night();
+  const double white = deg_to_rad(0.5);
+  const CompassNoise compass(0.0, white, rng);
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  const double per_sample = odometry.odometry_sigma_m(d.scene.sample_period);
+  const auto windows = testing::sliding_windows(d.scene, d.windows, d.step_samples, &noise, &rng, &compass, &odometry);
+  const WindowEstimator est(d.scene.ego, noise);
+  std::optional<WindowEstimator::Result> previous;
+  double previous_t = 0.0;
+  for (const auto& w : windows) {
+    if (w.observations.size() < 20) {  // the neighbour left the field of view
+      previous.reset();
+      continue;
+    }
+    const LocalTrajectory ego(w.ego_beacons, w.t_ref), nb(w.nb_beacons, w.t_ref);
+    WindowProblem p;
+    p.neighbour = &d.scene.neighbour;
+    p.ego_motion = &ego;
+    p.neighbour_motion = &nb;
+    p.observations = w.observations;
+    p.reference_time_s = w.t_ref;
+    p.heading_prior_mean = angle_diff(ego.smoothed_yaw(w.t_ref), nb.smoothed_yaw(w.t_ref));
+    p.heading_prior_sigma = deg_to_rad(0.3);
+    p.compass_white_sigma = white;
+    p.odometry_variance_rate = 2.0 * per_sample * per_sample / d.scene.sample_period;
+    if (!previous) {
+      previous = est.estimate(p, {w.truth});
+      previous_t = w.t_ref;
+      if (previous->status != WindowEstimator::Status::ok) previous.reset();
+      continue;
+    }
+    WindowEstimator::Carried carried;
+    carried.state = carry_relative_state(previous->state, previous_t, ego, nb);
+    carried.nuisance = previous->nuisance;
+    const auto full = est.estimate(p, {carried.state});
+    const auto fast = est.update(p, carried);
+    ++counts->windows;
+    const std::string where = std::string(d.name) + " t_ref " + std::to_string(w.t_ref);
+    if (fast.tracked) {
+      ++counts->tracked;
+      ASSERT_EQ(full.status, WindowEstimator::Status::ok) << where << ": the fast path took a window the search finds " << to_string(full.status);
+      EXPECT_EQ(fast.status, WindowEstimator::Status::ok) << where;
+      const Eigen::Vector3d sd = full.covariance.diagonal().cwiseSqrt();
+      EXPECT_LE(std::abs(fast.state.position.x() - full.state.position.x()), kTrackStateTolSd * sd[0]) << where;
+      EXPECT_LE(std::abs(fast.state.position.y() - full.state.position.y()), kTrackStateTolSd * sd[1]) << where;
+      EXPECT_LE(std::abs(angle_diff(full.state.heading, fast.state.heading)), kTrackStateTolSd * sd[2]) << where;
+      EXPECT_LE((fast.covariance - full.covariance).norm(), kTrackCovarianceTolRel * full.covariance.norm()) << where;
+      EXPECT_NEAR(fast.chi2, full.chi2, kTrackChi2Tol) << where;
+      EXPECT_NEAR(fast.cost, full.cost, kTrackChi2Tol) << where;
+      EXPECT_NEAR(fast.heading_information_from_light, full.heading_information_from_light,
+                  kTrackCovarianceTolRel * full.heading_information_from_light + 1e-9) << where;
+      EXPECT_EQ(fast.degrees_of_freedom, full.degrees_of_freedom);
+      EXPECT_TRUE(fast.alternatives.empty());
+    } else {
+      // The fallback is the full procedure itself.
+      EXPECT_EQ(fast.status, full.status) << where;
+      EXPECT_EQ(fast.state.position, full.state.position) << where;
+      EXPECT_EQ(fast.state.heading, full.state.heading) << where;
+      EXPECT_EQ(fast.alternatives.size(), full.alternatives.size()) << where;
+    }
+    previous = fast;
+    previous_t = w.t_ref;
+    if (fast.status != WindowEstimator::Status::ok) previous.reset();
+  }
+}
+
+TEST(WindowTracking, FastPathAgreesWithTheFullProcedureOverSlidingWindows) {
+  for (const bool multiface : {false, true}) {
+    Rng rng(multiface ? 41 : 40);
+    TrackCounts counts;
+    for (int i = 0; i < 25; ++i) {
+      // Slid by one sample (the benchmark's tracker) and by 0.1 s (the service's update period).
+      check_drive({"random", random_following_scene(rng, multiface), 4, i % 2 == 0 ? 1 : 10}, rng, &counts);
+    }
+    std::printf("%s: %d of %d windows tracked\n", multiface ? "multiface" : "single", counts.tracked, counts.windows);
+    // Most windows of a drive are the carried minimum, refined: the fast path must take them.
+    EXPECT_GT(counts.tracked, counts.windows * 3 / 4);
+  }
+}
+
+TEST(WindowTracking, AgreesOnAwkwardDrives) {
+  Rng rng(43);
+  std::vector<TrackDrive> drives;
+  {
+    // Near the field of view's edge: the neighbour 40 deg off a single front photodiode's axis
+    // at 5 m and pulling further aside (readings leave the window as it slides).
+    Scene s = leader_ahead(false, 10.0, 0.0, 10.0, 0.0, 2.0);
+    const Pose2 e = s.ego_motion.at(s.t_ref);
+    Motion nb{{0, 0}, e.yaw + deg_to_rad(8), 10.5, 0.0};
+    nb.p0 = e.to_world(Eigen::Vector2d(6.5, 3.5)) - nb.at(s.t_ref).position;
+    s.neighbour_motion = nb;
+    drives.push_back({"field-of-view edge", s, 12, 10});
+  }
+  // No rotation at all: the heading rests on the compass prior alone.
+  drives.push_back({"straight", leader_ahead(false, 12.0, 0.0, 11.0, 0.0, 8.0), 12, 10});
+  drives.push_back({"straight multiface", leader_ahead(true, 12.0, 0.0, 11.0, 0.0, 8.0), 12, 10});
+  {
+    // Both headings cross +-pi during the drive (the compasses and the polynomials unwrap).
+    Scene s = leader_ahead(false, 12.0, 0.2, 11.0, 0.2, 8.0);
+    const double turn = kPi - 0.1 - s.ego_motion.at(s.t_ref).yaw;
+    s.ego_motion.yaw0 += turn;
+    s.neighbour_motion.yaw0 += turn;
+    const Eigen::Matrix2d r = Pose2{Eigen::Vector2d::Zero(), turn}.rotation();
+    s.ego_motion.p0 = r * s.ego_motion.p0;
+    s.neighbour_motion.p0 = r * s.neighbour_motion.p0;
+    drives.push_back({"heading wrap", s, 12, 10});
+  }
+  // Behind a standing car at 2.5 m (WindowCompassNoise's valley of lateral offset against heading).
+  drives.push_back({"queue", leader_ahead(false, 0.0, 0.0, 0.0, 0.0, 2.5), 12, 10});
+  for (const auto& d : drives) {
+    TrackCounts counts;
+    check_drive(d, rng, &counts);
+    std::printf("%s: %d of %d windows tracked\n", d.name, counts.tracked, counts.windows);
+    EXPECT_GT(counts.windows, 0) << d.name;
+  }
+}
+
+TEST(WindowTracking, FallsBackWhenTheCarriedStateIsNotTheWindowsMinimum) {
+  const Scene s = leader_ahead(false, 12.0, 0.05, 11.0, -0.02, 8.0);
+  const RelativeState truth = s.truth();
+  Rng rng(44);
+  const auto noise = testing::default_noise_night();
+  Fit fit(s, s.observations(&noise, &rng), truth.heading, deg_to_rad(0.3));
+  fit.problem.compass_white_sigma = deg_to_rad(0.5);
+  fit.problem.odometry_variance_rate = 2.0 * 1e-6 / 0.05;
+  const WindowEstimator est(s.ego, noise);
+  const auto reference = est.estimate(fit.problem, {truth});
+  ASSERT_EQ(reference.status, WindowEstimator::Status::ok);
+
+  WindowEstimator::Carried good;
+  good.state = reference.state;
+  good.nuisance = reference.nuisance;
+  const auto tracked = est.update(fit.problem, good);
+  EXPECT_TRUE(tracked.tracked) << "a window's own minimum is converged at once";
+
+  const auto expect_fallback = [&](const RelativeState& wrong, const char* what) {
+    WindowEstimator::Carried carried = good;
+    carried.state = wrong;
+    const auto r = est.update(fit.problem, carried);
+    const auto full = est.estimate(fit.problem, {wrong});
+    EXPECT_FALSE(r.tracked) << what;
+    EXPECT_EQ(r.status, full.status) << what;
+    EXPECT_EQ(r.state.position, full.state.position) << what;
+    EXPECT_EQ(r.state.heading, full.state.heading) << what;
+  };
+  // The mirror image across the photodiode's axis: with one photodiode the light alone cannot
+  // tell it (the compass prior can).
+  expect_fallback({{reference.state.position.x(), -reference.state.position.y()}, -reference.state.heading}, "mirror");
+  // A jump: another vehicle took the identity, or the odometry broke.
+  expect_fallback({reference.state.position + Eigen::Vector2d(1.0, 0.5), reference.state.heading}, "jump");
+  expect_fallback({reference.state.position, reference.state.heading + deg_to_rad(20)}, "heading jump");
+  // An ambiguous previous result keeps the full search.
+  WindowEstimator::Carried ambiguous = good;
+  ambiguous.alternatives.push_back({{reference.state.position.x(), -reference.state.position.y()}, 0.0});
+  EXPECT_FALSE(est.update(fit.problem, ambiguous).tracked);
+}
+
+TEST(WindowTracking, InvalidTrackOptionsThrow) {
+  const auto rx = testing::car_with_front_receiver(1, false);
+  WindowEstimator::Options o;
+  o.track_max_linearisations = 0;
+  EXPECT_THROW(WindowEstimator(rx, testing::default_noise_night(), o), std::invalid_argument);
+  o = WindowEstimator::Options{};
+  o.track_converged_sigmas = 0.0;
+  EXPECT_THROW(WindowEstimator(rx, testing::default_noise_night(), o), std::invalid_argument);
+  o = WindowEstimator::Options{};
+  o.track_max_step_sigmas = std::nan("");
+  EXPECT_THROW(WindowEstimator(rx, testing::default_noise_night(), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace v2vlp

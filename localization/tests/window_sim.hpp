@@ -130,4 +130,47 @@ struct Scene {
   }
 };
 
+// Consecutive windows of one drive, sliding by step_samples sample periods: the beacons (one per
+// sample instant, as a tracking service's pseudo-beacons) and the readings are drawn once, so
+// that consecutive windows share their readings and their noise, as a tracker's do.
+struct DriveWindow {
+  double t_ref = 0.0;
+  RelativeState truth;
+  std::vector<BeaconSample> ego_beacons, nb_beacons;
+  std::vector<RssObservation> observations;
+};
+
+inline std::vector<DriveWindow> sliding_windows(const Scene& first, int windows, int step_samples,
+                                                const ShotThermalParams* noise, Rng* rng,
+                                                const CompassNoise* compass = nullptr,
+                                                const OdometryNoise* odometry = nullptr) {
+  Scene all = first;
+  const double slide = step_samples * first.sample_period;
+  all.t_ref = first.t_ref + (windows - 1) * slide;
+  all.window_s = first.window_s + (windows - 1) * slide;
+  all.beacon_period = first.sample_period;
+  const auto ego_b = all.beacons(all.ego_motion, compass, rng, odometry);
+  const auto nb_b = all.beacons(all.neighbour_motion, compass, rng, odometry);
+  const auto obs = all.observations(noise, rng);
+  constexpr double kEps = 1e-9;  // sample times are sums of periods
+  std::vector<DriveWindow> out;
+  for (int w = 0; w < windows; ++w) {
+    DriveWindow d;
+    d.t_ref = first.t_ref + w * slide;
+    Scene at = first;
+    at.t_ref = d.t_ref;
+    d.truth = at.truth();
+    const double from = d.t_ref - first.window_s - kEps, to = d.t_ref + kEps;
+    for (std::size_t i = 0; i < ego_b.size(); ++i) {
+      if (ego_b[i].time_s < from || ego_b[i].time_s > to) continue;
+      d.ego_beacons.push_back(ego_b[i]);
+      d.nb_beacons.push_back(nb_b[i]);
+    }
+    for (const auto& o : obs)
+      if (o.time_s >= from && o.time_s <= to) d.observations.push_back(o);
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
 }  // namespace v2vlp::testing

@@ -51,6 +51,8 @@ class LocalTrajectory {
 
   // Number of heading polynomial coefficients c_0..c_{terms-1} (powers of t - t_ref).
   int heading_terms() const { return static_cast<int>(coeffs_.size()); }
+  // The smoothing polynomial's coefficients c_0.. (c_0 relative to an unwrap origin).
+  const Eigen::VectorXd& heading_coefficients() const { return coeffs_; }
   // Covariance of the fitted coefficients when each compass reading carries white noise of
   // this standard deviation [rad]: sigma^2 (A^T A)^-1. c_0 is the smoothed heading at t_ref.
   Eigen::MatrixXd coefficient_covariance(double compass_white_sigma_rad) const;

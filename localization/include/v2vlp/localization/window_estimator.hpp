@@ -101,6 +101,19 @@ class WindowEstimator {
     // 0..4. The first k modes hold 81, 90, 93, 95 % of the walk's variance; the rest is added to
     // the readings' noise.
     int odometry_modes = 4;
+    // update()'s fast path (a tracker's next window): Gauss-Newton on the full state from the
+    // carried one, each step shorter than the last, at most track_max_linearisations of them.
+    // Converged when a step (applied) is below track_converged_sigmas in the window's own
+    // information metric: the steps contract by 0.02-0.07 each, so the error left is ~1e-3 of
+    // the estimate's standard deviation. The carried pose must lie within track_max_step_sigmas
+    // of the first step's target (its marginal metric): a window slid by 0.1 s moves it by up to
+    // ~9 (its heading polynomials move with ten new compass readings), a jump or a wrong basin
+    // by far more. The chi-square must be within track_max_chi2_sigmas standard deviations of
+    // its expectation: a minimum that does not explain the readings gets the full search.
+    int track_max_linearisations = 4;
+    double track_max_step_sigmas = 15.0;
+    double track_max_chi2_sigmas = 5.0;
+    double track_converged_sigmas = 1e-2;
   };
 
   enum class Status {
@@ -131,7 +144,27 @@ class WindowEstimator {
     // smoothed white noise) [rad]; infinite without a prior.
     double heading_prior_sigma = std::numeric_limits<double>::infinity();
     int nuisance_states = 0;  // heading polynomial coefficients and odometry modes fitted beside x, y, heading
+    // Their values at the minimum, as a tracker carries them to its next window (Carried).
+    struct Nuisance {
+      double reference_time_s = std::numeric_limits<double>::quiet_NaN();
+      // Each vehicle's heading polynomial as the fit corrected it: c_1.. of powers of
+      // (t - reference_time_s) [rad/s^j]. A physical quantity, unlike the states themselves (the
+      // corrections to one window's polynomial fit, which moves with every compass reading).
+      Eigen::VectorXd ego_heading, neighbour_heading;
+      Eigen::VectorXd odometry_modes;  // x and y of each mode (unit prior)
+    } nuisance;
+    bool tracked = false;  // update()'s fast path produced it (no search beyond the carried state)
     std::string message;
+  };
+
+  // A tracker's previous estimate, carried to the new window's reference time.
+  struct Carried {
+    RelativeState state;
+    // The previous Result::nuisance: the heading polynomials are re-expressed about the new
+    // reference time and against the new fits; the odometry modes are taken as they are (the
+    // windows overlap almost entirely); any part of another size (the model changed): zeros.
+    Result::Nuisance nuisance;
+    std::vector<RelativeState> alternatives;  // the previous result's other minima
   };
 
   // ego: the receiving vehicle (its detectors); noise: the receiver noise parameters used to
@@ -141,6 +174,14 @@ class WindowEstimator {
 
   // Fits the window from each start (and, when none is given, from a default fan of starts).
   Result estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts = {}) const;
+
+  // A tracker's next window: the result of estimate(problem, {carried.state, alternatives...}),
+  // found in a few linearisations when the carried state is already near this window's minimum
+  // (Options::track_*; Result::tracked), and by that full procedure otherwise (an ambiguous
+  // previous result, a jump, a poor fit, no convergence). The fast path searches no other basin:
+  // it gives the carried minimum, refined, where the full procedure might also report a second
+  // one found from the pose-only fit.
+  Result update(const WindowProblem& problem, const Carried& carried) const;
 
   // Cramer-Rao bound of the same model at a given true state: (J^T W J + prior)^-1, rows and
   // columns x, y, heading (the nuisance states marginalised, the truth's at zero). Infinite
@@ -163,11 +204,18 @@ class WindowEstimator {
   const DetectorModel* find_detector(std::uint32_t id) const;
   Prepared prepare(const WindowProblem& problem, std::string* why_empty) const;
   std::vector<RelativeState> default_starts(const WindowProblem& problem, const Prepared& prep) const;
+  Result search(const WindowProblem& problem, Prepared& prep, const std::vector<RelativeState>& starts, Result res) const;
+  bool track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const;
 
   std::vector<DetectorModel> detectors_;
   Options options_;
 };
 
 const char* to_string(WindowEstimator::Status status);
+
+// The neighbour's pose known at t_prev (in the ego frame at t_prev) carried to the reference time
+// of the trajectories by both vehicles' motion: a tracker's start for its next window.
+RelativeState carry_relative_state(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
+                                   const LocalTrajectory& neighbour);
 
 }  // namespace v2vlp
