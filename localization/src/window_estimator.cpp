@@ -698,7 +698,7 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     Prepared::Row r;
     r.led_in_nb_ref = nb.to_world(led->mount);
     r.led_yaw_in_nb_ref = nb.yaw + led->boresight_rad;
-    r.ego_rot_t = rot(-eg.yaw);
+    r.ego_rot_t = !p.rows.empty() && row_times.back() == o.time_s ? p.rows.back().ego_rot_t : rot(-eg.yaw);
     r.ego_pos = eg.position;
     r.ego_yaw = eg.yaw;
     r.led_dir_in_nb_ref = Eigen::Vector2d(std::cos(r.led_yaw_in_nb_ref), std::sin(r.led_yaw_in_nb_ref));
@@ -742,6 +742,11 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     const double scale = std::sqrt(2.0 * rate * span);
     for (std::size_t i = 0; i < p.rows.size(); ++i) {
       auto& r = p.rows[i];
+      if (i > 0 && row_times[i] == row_times[i - 1]) {  // readings of one instant share the walk
+        r.odometry_basis = p.rows[i - 1].odometry_basis;
+        r.odometry_remainder = p.rows[i - 1].odometry_remainder;
+        continue;
+      }
       const double s_k = std::clamp(problem.reference_time_s - row_times[i], 0.0, span);
       double modelled = 0.0;
       for (int j = 0; j < p.no; ++j) {
