@@ -47,18 +47,6 @@ Eigen::Matrix2d rot(double a) {
   return (Eigen::Matrix2d() << c, -s, s, c).finished();
 }
 
-// The neighbour's pose known at t_prev (in the ego frame at t_prev) carried to the reference time
-// of the trajectories: ego and neighbour poses at t_prev relative to their poses at t_ref.
-RelativeState carry(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
-                    const LocalTrajectory& neighbour) {
-  const Pose2 e = ego.relative_pose(t_prev), n = neighbour.relative_pose(t_prev);
-  const Eigen::Vector2d position = e.to_world(at_prev.position);  // neighbour at t_prev, ego frame at t_ref
-  RelativeState s;
-  s.heading = wrap_pi(e.yaw + at_prev.heading - n.yaw);
-  s.position = position - rot(s.heading) * n.position;
-  return s;
-}
-
 bool fits_well(const WindowEstimator::Result& r, double max_chi2_per_dof) {
   return r.degrees_of_freedom <= 0 || r.chi2 <= max_chi2_per_dof * r.degrees_of_freedom;
 }
@@ -284,10 +272,14 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   std::optional<WindowEstimator::Result> result;
   if (n.previous && t_ref - n.previous->time_s <= options_.warm_start_max_age_s &&
       n.previous->time_s >= ego_beacons.front().time_s - kTimeEpsilon) {
-    std::vector<RelativeState> starts{carry(n.previous->state, n.previous->time_s, ego_motion, nb_motion)};
+    // The tracker's update: a few Gauss-Newton steps from the carried full state when it is
+    // still this window's minimum, the full search from the carried starts otherwise.
+    WindowEstimator::Carried carried;
+    carried.state = carry_relative_state(n.previous->state, n.previous->time_s, ego_motion, nb_motion);
     for (const auto& a : n.previous->alternatives)
-      starts.push_back(carry(a, n.previous->time_s, ego_motion, nb_motion));
-    result = solver_.estimate(problem, starts);
+      carried.alternatives.push_back(carry_relative_state(a, n.previous->time_s, ego_motion, nb_motion));
+    carried.nuisance = n.previous->nuisance;
+    result = solver_.update(problem, carried);
     if (!usable(*result) || !fits_well(*result, options_.max_chi2_per_dof)) result.reset();
   }
   if (!result) result = solver_.estimate(problem);
@@ -295,7 +287,7 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   const bool published = accept(r, "window", t_ref, n.ego_station_id, id, out);
   if (options_.on_fit) options_.on_fit({"window", t_ref, n.ego_station_id, id, solver_, problem, r, published});
   if (published) {
-    n.previous = Previous{t_ref, r.state, r.alternatives};
+    n.previous = Previous{t_ref, r.state, r.alternatives, r.nuisance};
     if (r.status == WindowEstimator::Status::ok)
       n.bias.update(t_ref, compass, r.heading_prior_sigma, r.state.heading, r.heading_information_from_light,
                     compass_white_variance);

@@ -146,6 +146,7 @@ class WindowPoseEstimator final : public PoseEstimator {
     double time_s;
     RelativeState state;
     std::vector<RelativeState> alternatives;
+    WindowEstimator::Result::Nuisance nuisance;  // the fit's nuisance states, carried with the state
   };
   struct Neighbour {
     std::uint32_t ego_station_id = 0;
