@@ -16,6 +16,8 @@
 namespace v2vlp::evaluation {
 namespace {
 
+using test::method;
+
 using test::planned_poses;
 using test::true_relative;
 
@@ -41,13 +43,6 @@ Options fixture_options() {
   Options o;
   o.coverage_window_s = 0.08;
   return o;
-}
-
-const MethodResult& method(const RunResult& r, const std::string& name) {  // a reference into r
-  // (a temporary RunResult would leave it dangling: keep the result in a variable)
-  for (const auto& m : r.methods)
-    if (m.method == name) return m;
-  throw std::runtime_error("no method " + name);
 }
 
 TEST(Evaluate, ErrorOfEachPoseIsTheOffsetPutIntoIt) {

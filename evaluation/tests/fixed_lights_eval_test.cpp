@@ -31,6 +31,8 @@
 namespace v2vlp::evaluation {
 namespace {
 
+using test::method;
+
 using test::num;
 
 // Positions of ~100 m carry 1.4e-14 m per ulp; the CSV round trip, the truth's interpolation
@@ -137,12 +139,6 @@ Options options() {
   Options o;
   o.coverage_window_s = kCoverageWindowS;
   return o;
-}
-
-const MethodResult& method(const RunResult& r, const std::string& name) {  // a reference into r
-  for (const auto& m : r.methods)
-    if (m.method == name) return m;
-  throw std::runtime_error("no method " + name);
 }
 
 Table<FixRow> parse_fixes(const std::string& body, const std::string& header = kFixHeader) {

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include "v2vlp/evaluation/evaluate.hpp"
 #include "v2vlp/io/csv.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/localization/vehicle.hpp"
@@ -44,6 +45,14 @@ inline Eigen::Vector2d true_relative(double t, std::uint32_t station = 2) {
 }
 
 inline std::string num(double v) { return io::format_double(v); }
+
+// The result of one method, a reference into r (a temporary RunResult would leave it dangling:
+// keep the result in a variable). Throws when the run has no such method.
+inline const MethodResult& method(const RunResult& r, const std::string& name) {
+  for (const auto& m : r.methods)
+    if (m.method == name) return m;
+  throw std::runtime_error("no method " + name);
+}
 
 inline std::string truth_csv() {
   std::ostringstream s;

@@ -16,6 +16,8 @@
 namespace v2vlp::evaluation {
 namespace {
 
+using test::method;
+
 using test::true_relative;
 
 // Fixes and truth go through round-trip CSV and one rotation of 10-20 m coordinates: a few ulps.
@@ -47,12 +49,6 @@ Options gnss_options() {
   Options o;
   o.coverage_window_s = 0.075;
   return o;
-}
-
-const MethodResult& method(const RunResult& r, const std::string& name) {
-  for (const auto& m : r.methods)
-    if (m.method == name) return m;
-  throw std::runtime_error("no method " + name);
 }
 
 double hand_error(double t) { return std::sqrt(5.0 * (1.0 + t * t)); }

@@ -15,6 +15,8 @@
 namespace v2vlp::evaluation {
 namespace {
 
+using test::method;
+
 // Hand-computed statistics of 0.01 m-scale errors through CSV and a 10 m rotation: a few ulps.
 constexpr double kRounding = 1e-12;
 // Pose times 0.05 + 0.1 k against link instants 0.1 k: 0.05 s apart, or >= 0.15 s for the
@@ -111,12 +113,6 @@ Options near_options() {
   Options o;
   o.coverage_window_s = kCoverageWindowS;
   return o;
-}
-
-const MethodResult& method(const RunResult& r, const std::string& name) {  // a reference into r
-  for (const auto& m : r.methods)
-    if (m.method == name) return m;
-  throw std::runtime_error("no method " + name);
 }
 
 const Target& target(const TargetsCheck& c, const std::string& name) {

@@ -268,6 +268,17 @@ double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double
   return c;
 }
 
+// Adds the prior's information and gradient to normal equations of the full state at x;
+// returns its chi-square (0 without a prior).
+double add_prior(const WindowEstimator::Prepared& p, const StateVec& x, NormalMat* h, StateVec* b) {
+  if (p.prior_rows() == 0) return 0.0;
+  const int k = p.dim() - p.prior_offset;
+  const StateVec e = prior_residuals(p, x);
+  h->bottomRightCorner(k, k) += p.prior_info;
+  b->tail(k) += p.prior_sqrt_info.transpose() * e;
+  return e.squaredNorm();
+}
+
 // The robust residuals linearised at a full state: their cost, and the normal equations
 // J^T J, J^T r (prior included).
 struct Linearisation {
@@ -297,13 +308,7 @@ void linearise(const WindowEstimator::Prepared& p, const StateVec& x, double hub
   out->h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
   symmetrise_from_lower(out->h);
   out->b.noalias() = jac.transpose() * res;
-  if (p.prior_rows() > 0) {
-    const int k = n - p.prior_offset;
-    const StateVec e = prior_residuals(p, x);
-    out->h.bottomRightCorner(k, k) += p.prior_info;
-    out->b.tail(k) += p.prior_sqrt_info.transpose() * e;
-    c += e.squaredNorm();
-  }
+  c += add_prior(p, x, &out->h, &out->b);
   out->cost = c;
 }
 
@@ -427,13 +432,7 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
       if (scale[i] != 1.0) out->h.noalias() += (scale[i] * scale[i] - 1.0) * jac.row(i).transpose() * jac.row(i);
   }
   out->b.noalias() = jac.transpose() * res;
-  if (p.prior_rows() > 0) {
-    const int k = n - p.prior_offset;
-    const StateVec e = prior_residuals(p, x);
-    out->h.bottomRightCorner(k, k) += p.prior_info;
-    out->b.tail(k) += p.prior_sqrt_info.transpose() * e;
-    chi2 += e.squaredNorm();
-  }
+  chi2 += add_prior(p, x, &out->h, &out->b);
   out->chi2 = chi2;
   out->cost = chi2 + log_det;
 }
