@@ -188,16 +188,23 @@ TEST_F(ServiceTest, PublishesTheVehiclesOwnPositionFromTheFixedLightsOfItsMap) {
   auto where = [](int k) { return Eigen::Vector2d(1.0 + 0.05 * k, 2.0 + 0.05 * k); };
   for (int k = 0; k < kInstants; ++k) {
     for (const auto& r : test::readings_at(where(k), 0.01 * k, lights)) samples.publish(r);
-    std::this_thread::sleep_for(1ms);  // paced like a sensor, for the best-effort reader's history
+    std::this_thread::sleep_for(5ms);  // paced like a sensor, for the best-effort reader's history
   }
-  // The last instant stays open until a later reading closes it.
-  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(mutex); return received.size() >= kInstants - 1; },
-                         kMatchTimeout))
-      << "fixes published " << service.stats().absolute_poses_published;
+  // The last instant stays open until a later reading closes it: the newest fix is the
+  // second-last instant's. The writer keeps the last 20 per vehicle (KEEP_LAST, as the relative
+  // poses): a reader that falls behind loses older ones, never the newest 20.
+  constexpr std::size_t kWriterHistory = 20;
+  const double newest = 0.01 * (kInstants - 2);
+  ASSERT_TRUE(wait_until([&] {
+    std::lock_guard<std::mutex> l(mutex);
+    return !received.empty() && std::abs(received.back().time_s() - newest) < 1e-9;
+  }, kMatchTimeout)) << "fixes published " << service.stats().absolute_poses_published;
   const ServiceStats st = service.stats();
   EXPECT_EQ(st.fixed_lights.fixes, static_cast<std::uint64_t>(kInstants - 1));
+  EXPECT_EQ(st.absolute_poses_published, static_cast<std::uint64_t>(kInstants - 1));
   EXPECT_EQ(st.input.samples_received, 0u) << "light samples are not the frame matcher's";
   std::lock_guard<std::mutex> lock(mutex);
+  EXPECT_GE(received.size(), kWriterHistory);
   for (const auto& p : received) {
     EXPECT_EQ(p.station_id(), test::kEgo);
     EXPECT_EQ(std::string(p.method()), "fixed_lights");
