@@ -362,13 +362,8 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
       if (f.cov_ee) mp.nees = nees_of(e, *f.cov_ee, *f.cov_en, *f.cov_nn);
       out.matched.push_back(std::move(mp));
     }
-    for (auto& [name, per_station] : fix_times) {
-      (void)name;
-      for (auto& [station, times] : per_station) {
-        (void)station;
-        std::sort(times.begin(), times.end());
-      }
-    }
+    for (auto& method_times : fix_times)
+      for (auto& station_times : method_times.second) std::sort(station_times.second.begin(), station_times.second.end());
     out.truth_instants = run.truth.rows.size();
     if (out.lights_zone)
       out.lights_zone_truth_instants = static_cast<std::size_t>(

@@ -54,15 +54,14 @@ FixedLightLocator::FixedLightLocator(std::vector<FixedLight> lights, const Detec
     if (!l.position.allFinite()) throw std::invalid_argument("FixedLightLocator: light " + std::to_string(l.light_id) + " position is not finite");
     if (!(l.position.z() > h))
       throw std::invalid_argument("FixedLightLocator: light " + std::to_string(l.light_id) + " is not above the detector");
-    for (std::size_t j = 0; j < i; ++j)
-      if (lights_[j].light_id == l.light_id) throw std::invalid_argument("FixedLightLocator: duplicate light_id " + std::to_string(l.light_id));
+    if (!index_.emplace(l.light_id, i).second)
+      throw std::invalid_argument("FixedLightLocator: duplicate light_id " + std::to_string(l.light_id));
   }
 }
 
 const FixedLight* FixedLightLocator::find(std::uint32_t id) const {
-  for (const auto& l : lights_)
-    if (l.light_id == id) return &l;
-  return nullptr;
+  const auto it = index_.find(id);
+  return it == index_.end() ? nullptr : &lights_[it->second];
 }
 
 std::optional<double> fixed_light_power(const FixedLight& light, const Detector& roof, double detector_height_m,

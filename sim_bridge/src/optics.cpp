@@ -143,12 +143,13 @@ std::vector<VisibleLink> Optics::fixed_light_links(const std::vector<PlacedVehic
   // A roof photodiode sees a light only within its field of view about the vertical, so only
   // lights within this horizontal reach of it; lights are few (a tunnel's hundreds), vehicles
   // are looked up in a grid of that size.
+  double highest = lights.front().position.z();
+  for (const auto& l : lights) highest = std::max(highest, l.position.z());
   double reach = 0.0;
   for (const auto& v : vehicles) {
     if (v.config == nullptr) throw std::invalid_argument("Optics::fixed_light_links: a vehicle has no config");
     if (!v.config->roof) continue;
-    for (const auto& l : lights)
-      reach = std::max(reach, (l.position.z() - v.config->roof->height_m) * std::tan(v.config->roof->detector.fov_rad));
+    reach = std::max(reach, (highest - v.config->roof->height_m) * std::tan(v.config->roof->detector.fov_rad));
   }
   reach = std::min(reach, config_.max_range_m);
   if (!(reach > 0.0)) return links;

@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "v2vlp/localization/channel.hpp"
@@ -81,6 +82,7 @@ class FixedLightLocator {
 
  private:
   std::vector<FixedLight> lights_;
+  std::unordered_map<std::uint32_t, std::size_t> index_;  // light_id -> lights_ (found per reading)
   Detector roof_;
   double height_;
   ShotThermalNoise noise_;
