@@ -158,22 +158,23 @@ std::vector<std::uint32_t> FrameMatcher::neighbours() const {
 std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   ++stats_.beacons_received;
   std::vector<MatchedSample> out;
-  const std::string what = "beacon t=" + std::to_string(b.time_s) + " s";
+  // Messages are built only for a rejection: most beacons pass every check.
+  const auto what = [&] { return "beacon t=" + std::to_string(b.time_s) + " s"; };
   if (!finite(b.time_s) || !finite(b.heading_deg) || (b.displacement_available() && !finite(b.displacement_m)) ||
       !finite(b.displacement_std_m) || !finite(b.odometer_variance_m2) ||
       (b.odometer_available() && !finite(b.odometer_m))) {
-    reject(RejectReason::non_finite, b.station_id, what + ": time, heading, displacement or odometer is NaN/inf");
+    reject(RejectReason::non_finite, b.station_id, what() + ": time, heading, displacement or odometer is NaN/inf");
     return out;
   }
   if (!(b.heading_deg >= 0.0 && b.heading_deg < 360.0)) {
     reject(RejectReason::heading_out_of_range, b.station_id,
-           what + ": heading_deg " + std::to_string(b.heading_deg) + " outside [0, 360) (360.1: unavailable)");
+           what() + ": heading_deg " + std::to_string(b.heading_deg) + " outside [0, 360) (360.1: unavailable)");
     return out;
   }
   auto last = last_beacon_time_.find(b.station_id);
   if (last != last_beacon_time_.end() && b.time_s <= last->second) {
     reject(b.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, b.station_id,
-           what + " not after the previous beacon at " + std::to_string(last->second) + " s");
+           what() + " not after the previous beacon at " + std::to_string(last->second) + " s");
     return out;
   }
   last_beacon_time_[b.station_id] = b.time_s;
@@ -184,16 +185,20 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   std::vector<MountedEmitter> emitters;
   emitters.reserve(b.emitters.size());
   for (const auto& e : b.emitters) {
-    const std::string led = what + " led " + std::to_string(e.led_id);
+    const auto led = [&] { return what() + " led " + std::to_string(e.led_id); };
+    // The channel constants of an LED this station already described alike were checked then.
+    const bool checked = std::any_of(st.emitters.begin(), st.emitters.end(), [&](const MountedEmitter& k) {
+      return k.emitter.power_w == e.emitter.power_w && k.emitter.lambertian_order == e.emitter.lambertian_order;
+    });
     if (!finite(e.emitter.power_w) || !finite(e.emitter.lambertian_order) || !finite(e.mount) ||
         !finite(e.boresight_rad)) {
-      reject(RejectReason::non_finite, b.station_id, led + ": a NaN/inf parameter");
+      reject(RejectReason::non_finite, b.station_id, led() + ": a NaN/inf parameter");
     } else if (e.emitter.power_w <= 0.0 || e.emitter.lambertian_order <= 0.0) {
-      reject(RejectReason::non_positive, b.station_id, led + ": power_w and lambertian_order must be > 0");
-    } else if (const auto bad = channel_out_of_range(e.emitter, ego_)) {
+      reject(RejectReason::non_positive, b.station_id, led() + ": power_w and lambertian_order must be > 0");
+    } else if (const auto bad = checked ? std::optional<RejectReason>{} : channel_out_of_range(e.emitter, ego_)) {
       // Valid factors whose product K = P_t A g (m+1) / 2pi with an ego photodiode under- or
       // overflows: the estimators' Channel would throw on it.
-      reject(*bad, b.station_id, led + ": its channel constant with the ego's photodiodes under- or overflows");
+      reject(*bad, b.station_id, led() + ": its channel constant with the ego's photodiodes under- or overflows");
     } else {
       emitters.push_back(e);
     }
@@ -240,7 +245,7 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
       } else {
         // A displacement (or its uncertainty) so large that the integrated position overflows:
         // no odometry across it.
-        reject(RejectReason::non_finite, b.station_id, what + ": its displacement overflows the odometry");
+        reject(RejectReason::non_finite, b.station_id, what() + ": its displacement overflows the odometry");
         record(Eigen::Vector2d::Zero(), 0, 0.0);
       }
     } else {
