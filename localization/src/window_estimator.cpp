@@ -447,9 +447,12 @@ std::optional<NormalMat> invert_information(const NormalMat& h) {
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
   const StateVec s = diag.cwiseSqrt().cwiseInverse();
   const NormalMat normalised = s.asDiagonal() * h * s.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
-  if (!(es.eigenvalues().minCoeff() > 1e-10)) return std::nullopt;
-  const NormalMat inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  // Cholesky, with its reciprocal condition estimate as the singularity test: a unit diagonal
+  // puts the largest eigenvalue in [1, dim], so rcond ~ the smallest eigenvalue (what an
+  // eigen-decomposition would test, at a tenth of its cost per window).
+  const Eigen::LLT<NormalMat> llt(normalised);
+  if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-10)) return std::nullopt;
+  const NormalMat inv_n = llt.solve(NormalMat::Identity(h.rows(), h.cols()));
   return NormalMat(s.asDiagonal() * inv_n * s.asDiagonal());
 }
 

@@ -105,13 +105,17 @@ class WindowEstimator {
     // carried one, each step shorter than the last, at most track_max_linearisations of them.
     // Converged when a step (applied) is below track_converged_sigmas in the window's own
     // information metric: the steps contract by 0.02-0.07 each, so the error left is ~1e-3 of
-    // the estimate's standard deviation. The carried pose must lie within track_max_step_sigmas
-    // of the first step's target (its marginal metric): a window slid by 0.1 s moves it by up to
-    // ~9 (its heading polynomials move with ten new compass readings), a jump or a wrong basin
-    // by far more. The chi-square must be within track_max_chi2_sigmas standard deviations of
-    // its expectation: a minimum that does not explain the readings gets the full search.
-    int track_max_linearisations = 4;
-    double track_max_step_sigmas = 15.0;
+    // the estimate's standard deviation. A carried state far out takes more than four steps
+    // (7 % of the urban replay's updates took more); a fallback costs ~20 linearisations.
+    // The carried pose must lie within track_max_step_sigmas of the first step's target (its
+    // marginal metric): a window slid by 0.1 s moves it by ~9 typically and up to ~30 in the
+    // urban replay (its heading polynomials move with ten new compass readings; a cm-precise
+    // multiface fix moves by more sigmas than a single one), and every such start converged to
+    // the full search's minimum within 0.1 mm; a jump or a wrong basin moves it by far more.
+    // The chi-square must be within track_max_chi2_sigmas standard deviations of its
+    // expectation: a minimum that does not explain the readings gets the full search.
+    int track_max_linearisations = 8;
+    double track_max_step_sigmas = 40.0;
     double track_max_chi2_sigmas = 5.0;
     double track_converged_sigmas = 1e-2;
   };
