@@ -57,6 +57,17 @@ bool usable(const WindowEstimator::Result& r) {
 
 }  // namespace
 
+// The relative state at instant `from` moved to instant `to` by both vehicles' compasses and
+// odometry (world axes): a start for the next fit, which corrects what the sensors got wrong.
+RelativeState WindowPoseEstimator::carry_between_instants(const RelativeState& s, const Instant& from, const Instant& to) {
+  const Eigen::Vector2d world = rot(from.rx_yaw) * s.position + (to.tx_odometry - from.tx_odometry) -
+                                (to.rx_odometry - from.rx_odometry);
+  RelativeState carried;
+  carried.position = rot(-to.rx_yaw) * world;
+  carried.heading = wrap_pi(s.heading + angle_diff(from.tx_yaw, to.tx_yaw) - angle_diff(from.rx_yaw, to.rx_yaw));
+  return carried;
+}
+
 WindowPoseEstimator::WindowPoseEstimator(const VehicleConfig& ego, WindowPoseEstimatorOptions options)
     : ego_(ego), options_(validated(options)), solver_(ego, options_.receiver_noise, options_.solver) {}
 
@@ -291,6 +302,12 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
     if (r.status == WindowEstimator::Status::ok)
       n.bias.update(t_ref, compass, r.heading_prior_sigma, r.state.heading, r.heading_information_from_light,
                     compass_white_variance);
+  } else if (r.status == WindowEstimator::Status::ok && fits_well(r, options_.max_chi2_per_dof)) {
+    // Too uncertain to publish (a far or faint neighbour), but the window's unique minimum all the
+    // same: the next window tracks it rather than searching the fan again, which is what a faint
+    // link costs most (tracking checks the carried state against the new window's readings, and
+    // searches when it is not their minimum).
+    n.previous = Previous{t_ref, r.state, r.alternatives, r.nuisance};
   } else {
     n.previous.reset();
   }
@@ -316,9 +333,30 @@ void WindowPoseEstimator::estimate_snapshot(std::uint32_t id, Neighbour& n, std:
   problem.heading_prior_sigma = n.bias.sigma_rad();
   problem.compass_white_sigma = options_.compass_white_sigma_rad;  // one reading each: sqrt(2) x white
   ++stats_.fits;
-  const auto r = solver_.estimate(problem);
+  // Like the window, a snapshot tracks its previous one when the odometry chains between their
+  // instants continue: a few Gauss-Newton steps instead of the fan of starts, which falls back to
+  // the full search when the carried state is not this instant's minimum (or was ambiguous).
+  std::optional<WindowEstimator::Result> result;
+  const auto& prev = n.previous_snapshot;
+  if (prev && ref.time_s - prev->at.time_s <= options_.warm_start_max_age_s && ref.rx_segment != 0 &&
+      ref.tx_segment != 0 && prev->at.rx_segment == ref.rx_segment && prev->at.tx_segment == ref.tx_segment) {
+    WindowEstimator::Carried carried;
+    carried.state = carry_between_instants(prev->state, prev->at, ref);
+    for (const auto& a : prev->alternatives) carried.alternatives.push_back(carry_between_instants(a, prev->at, ref));
+    result = solver_.update(problem, carried);
+    if (!usable(*result) || !fits_well(*result, options_.max_chi2_per_dof)) result.reset();
+  }
+  if (!result) result = solver_.estimate(problem);
+  const WindowEstimator::Result& r = *result;
   const bool published = accept(r, "snapshot", ref.time_s, n.ego_station_id, id, out);
   if (options_.on_fit) options_.on_fit({"snapshot", ref.time_s, n.ego_station_id, id, solver_, problem, r, published});
+  if (published) {
+    Instant at = ref;
+    at.readings.clear();
+    n.previous_snapshot = PreviousSnapshot{std::move(at), r.state, r.alternatives};
+  } else {
+    n.previous_snapshot.reset();
+  }
 }
 
 CompositeEstimator::CompositeEstimator(std::vector<std::unique_ptr<PoseEstimator>> estimators)

@@ -337,6 +337,49 @@ TEST(WindowPoseEstimator, TwoTailLightsSeenByAMultiFaceReceiverGiveSnapshotPoses
   EXPECT_GE(snapshots, 20 * 8);
 }
 
+// The service tracks: each window and each snapshot starts from the neighbour's previous result
+// carried by the odometry (WindowEstimator::update), and falls back to the full search when that
+// is not the new minimum. Tracked fits must give what the full search of the same problem gives.
+// The fast path stops within 1e-2 sd of the minimum (see localization's tracking tests), and a
+// minimum the full search finds elsewhere (another basin) would be off by many sd.
+constexpr double kTrackedTolSd = 1e-2;
+
+TEST(WindowPoseEstimator, TrackedWindowsAndSnapshotsGiveWhatTheFullSearchGivesUnderNoise) {
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  constexpr double kCompassWhite = 0.008726646259971648, kCompassBias = 0.008726646259971648;  // 0.5 deg
+  Rng rng(91);
+  std::map<std::string, int> fits, tracked, compared, other_minimum;
+  for (int scene = 0; scene < 16; ++scene) {
+    auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+    WindowPoseEstimatorOptions o;
+    o.on_fit = [&](const WindowFitReport& f) {
+      ++fits[f.method];
+      if (!f.result.tracked) return;
+      ++tracked[f.method];
+      const auto full = f.solver.estimate(f.problem);
+      if (full.status != WindowEstimator::Status::ok) return;
+      const double sd_x = std::sqrt(full.covariance(0, 0)), sd_y = std::sqrt(full.covariance(1, 1));
+      const Eigen::Vector2d d = f.result.state.position - full.state.position;
+      ++compared[f.method];
+      if (std::abs(d.x()) > kTrackedTolSd * sd_x || std::abs(d.y()) > kTrackedTolSd * sd_y) {
+        ++other_minimum[f.method];
+        ADD_FAILURE() << f.method << " scene " << scene << " t=" << f.time_s << ": tracked " << f.result.state.position.transpose()
+                      << ", full search " << full.state.position.transpose() << " (sd " << sd_x << ", " << sd_y << ")";
+      }
+    };
+    WindowPoseEstimator est(ego.config, o);
+    run(ego, {leader}, 3.0, est, &rng, &noise, kCompassWhite, kCompassBias);
+  }
+  // The fast path must also be what runs: ~75 % of the fits of either kind track here (the first
+  // of each scene and the fits after a fallback do not). A carry that misses the vehicles' turn
+  // (the heading change's sign flipped) tracks 45 % of the snapshots.
+  constexpr double kMinTrackedShare = 0.65;
+  for (const char* method : {"window", "snapshot"}) {
+    EXPECT_GE(compared[method], kMinTrackedShare * fits[method]) << method << ": tracked " << tracked[method];
+    EXPECT_EQ(other_minimum[method], 0) << method;
+  }
+}
+
 TEST(WindowPoseEstimator, AOnePhotodiodeReceiverSeeingTwoLightsMakesNoSnapshot) {
   // Two readings per instant for three unknowns: the snapshot needs min_snapshot_readings = 3.
   Rng rng(6);

@@ -148,16 +148,25 @@ class WindowPoseEstimator final : public PoseEstimator {
     std::vector<RelativeState> alternatives;
     WindowEstimator::Result::Nuisance nuisance;  // the fit's nuisance states, carried with the state
   };
+  // The previous published snapshot and the instant it was fitted at (its compass and odometry
+  // carry it to the next snapshot's instant).
+  struct PreviousSnapshot {
+    Instant at;  // without readings
+    RelativeState state;
+    std::vector<RelativeState> alternatives;
+  };
   struct Neighbour {
     std::uint32_t ego_station_id = 0;
     std::deque<Instant> instants;
     VehicleConfig config;  // emitters as last seen in the matched samples
     double last_update_s = -1e300;
     std::optional<Previous> previous;
+    std::optional<PreviousSnapshot> previous_snapshot;
     RelativeHeadingBias bias;
     explicit Neighbour(const RelativeHeadingBias& b) : bias(b) {}
   };
 
+  static RelativeState carry_between_instants(const RelativeState& s, const Instant& from, const Instant& to);
   void update(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
   void estimate_window(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
   void estimate_snapshot(std::uint32_t neighbour_id, Neighbour& n, std::vector<RelativePoseEstimate>& out);
