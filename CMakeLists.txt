@@ -14,6 +14,9 @@ option(V2VLP_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(V2VLP_WITH_DDS "Build the Fast DDS layer (idl/, qos/, participants/)" ON)
 option(V2VLP_WITH_SUMO "Build the SUMO bridge (sim_bridge/)" ON)
 option(V2VLP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# OFF: the libraries and their tests only (the sanitizer pass of scripts/test.sh), without the
+# `v2vlp` executable and the tests that run it.
+option(V2VLP_BUILD_APP "Build the v2vlp executable and its end-to-end tests" ON)
 option(V2VLP_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
@@ -49,7 +52,9 @@ endif()
 if(V2VLP_WITH_SUMO)  # sim_bridge needs no DDS; its DDS publisher is conditional on V2VLP_WITH_DDS
   add_subdirectory(sim_bridge)
 endif()
-add_subdirectory(app)
+if(V2VLP_BUILD_APP)
+  add_subdirectory(app)
+endif()
 if(V2VLP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The README's test command: installs what is missing, builds, runs every test; then the same
-# under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ (less the few tests listed
-# below, whose code the sanitizers already see through shorter ones).
+# The README's test command: installs what is missing, builds, runs every test; then the libraries
+# and their tests again under AddressSanitizer + UndefinedBehaviorSanitizer in build-asan/ (less
+# the few tests listed below, whose code the sanitizers already see through shorter ones).
 #   scripts/test.sh            both configurations
 #   V2VLP_NO_SANITIZE=1 scripts/test.sh   the plain build only
 #   V2VLP_SANITIZE_ALL=1 scripts/test.sh  the sanitizer pass runs every test too
@@ -20,8 +20,12 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # RelWithDebInfo: the sanitizers catch the same faults, and the statistical tests stay fast.
   # -g1 (line tables only): the sanitizers' reports still name file and line, and the build
   # skips the full debug information, a good part of its compile time.
+  # The libraries and their tests (real Fast DDS participants and real SUMO among them), without
+  # the `v2vlp` executable and the tests that run it as a child process: those add the CLI's glue
+  # and DDS discovery between processes, which the plain pass above runs, and cost a good part of
+  # this pass's build and test time.
   CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF \
-    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+    -DV2VLP_BUILD_APP=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
   echo "== tests (ASan + UBSan) =="
   # Not run under the sanitizers (the plain pass above runs them), because each repeats code
   # that shorter tests already run under the sanitizers:
@@ -31,12 +35,6 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   #  - TwoSampleSolverOptions.DefaultScanFindsTheSameRootsAsAFineScan: compares the default
   #    root scan with a test-only fine one over many draws; every TwoSampleProperty test runs
   #    the default scan.
-  #  - PipelineTest.ALateJoining... and .AKilledLocalizer...: the same vehicle, localizer and
-  #    record commands as PipelineTest.ReplayLocalizersAndRecorder..., only started late or
-  #    killed: what they add is DDS discovery timing, not code of ours (a stream that starts
-  #    mid-way is FrameMatcher's and LocalizationService's unit tests). The restart test also
-  #    times the restarted process (poses within 1 s of log time), which the sanitizers' slower
-  #    process start-up would measure instead.
   #  - package.find_package_consumer: installs and compiles a consumer: CMake packaging, which
   #    does not depend on the sanitizer flags.
   #  - WindowPoseEstimator.WithNightShotNoise..., .AQueueWithNoisyOdometry..., .AQueueKeepsItsTrueRange...:
@@ -44,8 +42,6 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   #    WindowPoseEstimator and WindowEstimator tests run the same code on fewer windows.
   skip='^(WindowNoisy\.EmpiricalCovarianceMatchesReportedCovarianceAndTheBound'
   skip+='|TwoSampleSolverOptions\.DefaultScanFindsTheSameRootsAsAFineScan'
-  skip+='|PipelineTest\.ALateJoiningLocalizerLocalizesFromWhatItHearsAfterJoining'
-  skip+='|PipelineTest\.AKilledLocalizerResumesPublishingAfterARestart'
   skip+='|package\.find_package_consumer'
   skip+='|WindowPoseEstimator\.WithNightShotNoiseTheWindowErrorIsConsistentWithItsReportedCovariance'
   skip+='|WindowPoseEstimator\.AQueueWithNoisyOdometryIsPublishedWhenTheBeaconsDeclareTheirDisplacementNoise'
