@@ -14,6 +14,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   sumo sumo-tools
   gnuplot-nox
+  openssl
 )
 missing=()
 for p in "${packages[@]}"; do
