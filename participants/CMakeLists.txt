@@ -15,6 +15,7 @@ add_library(v2vlp_participants
   src/subscribers.cpp
   src/localization_service.cpp
   src/participant.cpp
+  src/security.cpp
 )
 add_library(v2vlp::participants ALIAS v2vlp_participants)
 set_target_properties(v2vlp_participants PROPERTIES EXPORT_NAME participants POSITION_INDEPENDENT_CODE ON)

@@ -52,6 +52,43 @@
     </participant>
 
     <!--
+      DDS-Security: the default participant (UDPv4) with Fast DDS's builtin plugins switched on:
+      authentication (PKI-DH), access control (Access-Permissions) and encryption (AES-GCM-GMAC).
+      The six files are each participant's own, so they are not here: the v2vlp commands add them
+      from their security directory and identity options (DIR as scripts/make_security.sh writes
+      it, NAME one of its participants; with those options this is their default participant
+      profile), an application with v2vlp::participants::SecurityFiles (security.hpp) or the
+      OwnedParticipant that takes one. Used without files, the OwnedParticipant refuses this
+      profile with a message saying so. To use it
+      without that API, copy it under another name and add the six properties (DIR an absolute
+      path, so file:///...), each as <property><name>N</name><value>V</value></property>:
+          dds.sec.auth.builtin.PKI-DH.identity_ca                file://DIR/ca_cert.pem
+          dds.sec.auth.builtin.PKI-DH.identity_certificate       file://DIR/NAME/cert.pem
+          dds.sec.auth.builtin.PKI-DH.private_key                file://DIR/NAME/key.pem
+          dds.sec.access.builtin.Access-Permissions.permissions_ca  file://DIR/ca_cert.pem
+          dds.sec.access.builtin.Access-Permissions.governance      file://DIR/governance.smime
+          dds.sec.access.builtin.Access-Permissions.permissions     file://DIR/NAME/permissions.smime
+      What is protected is the signed governance's to say (make_security.sh: no unauthenticated
+      participants; discovery, liveliness, RTPS messages and the v2vlp/* topics encrypted).
+    -->
+    <participant profile_name="v2vlp_participant_secure">
+      <rtps>
+        <name>v2vlp</name>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+        <userTransports>
+          <transport_id>v2vlp_udpv4</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!--
       Large deployments (many vehicles, e.g. a SUMO scenario): discovery through a Discovery Server
       instead of multicast, so that discovery traffic grows with the number of participants, not
       with its square. Start the server first:

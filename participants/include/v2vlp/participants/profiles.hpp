@@ -10,6 +10,9 @@ namespace v2vlp::participants {
 namespace profile {
 inline constexpr const char* participant = "v2vlp_participant";
 inline constexpr const char* participant_discovery_client = "v2vlp_participant_discovery_client";
+// The default participant with the DDS-Security plugins switched on; each participant's files
+// come from SecurityFiles (participant.hpp, security.hpp) or from a copy of the profile.
+inline constexpr const char* participant_secure = "v2vlp_participant_secure";
 inline constexpr const char* beacon_writer = "v2vlp_beacon_writer";
 inline constexpr const char* beacon_reader = "v2vlp_beacon_reader";
 inline constexpr const char* photodiode_writer = "v2vlp_photodiode_writer";
