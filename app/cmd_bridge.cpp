@@ -78,6 +78,7 @@ int run_bridge(int argc, char** argv) {
     throw std::invalid_argument("give exactly one of --scenario FILE.sumocfg and --traci HOST:PORT");
   if (vm.count("day") && vm.count("night")) throw std::invalid_argument("--day and --night exclude each other");
   const bool dds = !vm.count("no-dds");
+  if (dds) dds_options.validate();
   if (!dds && csv_out.empty()) throw std::invalid_argument("--no-dds without --csv-out: nothing to do");
   const double realtime = vm["realtime"].as<double>();
   if (!(std::isfinite(realtime) && realtime >= 0.0)) throw std::invalid_argument("--realtime must be >= 0");
@@ -137,7 +138,7 @@ int run_bridge(int argc, char** argv) {
   if (dds) {
     dds_options.load_profiles();
     vp::register_types();
-    participant = std::make_unique<vp::OwnedParticipant>(dds_options.domain, dds_options.participant_profile);
+    participant = dds_options.make_participant();
     dds_sink = std::make_unique<sb::DdsSink>(participant->get());
     lossy = std::make_unique<sb::LossySink>(*dds_sink, vm["drop"].as<double>(), config.seed);
     bridge.add_sink(*lossy);

@@ -71,6 +71,7 @@ int run_localizer(int argc, char** argv) {
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
+  dds.validate();
   options.two_sample.min_rotation_rad = v2vlp::deg_to_rad(min_rotation_deg);
   options.matcher.max_beacon_gap_s = max_gap;
   if (vm.count("day")) options.window.use_daylight_background();
@@ -99,9 +100,9 @@ int run_localizer(int argc, char** argv) {
   std::signal(SIGTERM, on_localizer_signal);
   std::cerr << "v2vlp localizer " << station_id << ": starting" << std::endl;
   const std::string profiles_file = dds.load_profiles();
-  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
-  vp::LocalizationService service(participant.get(), *ego, options);
-  std::cerr << "v2vlp localizer " << station_id << ": running on domain " << dds.domain << " (QoS " << profiles_file
+  const auto participant = dds.make_participant();
+  vp::LocalizationService service(participant->get(), *ego, options);
+  std::cerr << "v2vlp localizer " << station_id << ": running on " << dds.describe() << " (QoS " << profiles_file
             << ")\n";
   using clock = std::chrono::steady_clock;
   auto next_stats = clock::now() + std::chrono::duration<double>(stats_interval);

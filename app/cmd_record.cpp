@@ -50,6 +50,7 @@ int run_record(int argc, char** argv) {
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
+  dds.validate();
   std::optional<double> until_idle, first_timeout;
   if (vm.count("until-idle")) {
     until_idle = vm["until-idle"].as<double>();
@@ -80,10 +81,10 @@ int run_record(int argc, char** argv) {
   std::mutex mutex;  // the callback runs on a DDS thread
   auto last_sample = clock::now();
   std::uint64_t rows = 0, fix_rows = 0;
-  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
+  const auto participant = dds.make_participant();
   {
     using v2vlp::io::format_double;
-    vp::RelativePoseSubscription subscription(participant.get(), [&](const v2vlp::msg::RelativePose& p) {
+    vp::RelativePoseSubscription subscription(participant->get(), [&](const v2vlp::msg::RelativePose& p) {
       std::lock_guard<std::mutex> lock(mutex);
       out << format_double(p.time_s()) << ',' << p.ego_station_id() << ',' << p.neighbour_station_id() << ','
           << format_double(p.x_forward_m()) << ',' << format_double(p.y_left_m()) << ','
@@ -94,7 +95,7 @@ int run_record(int argc, char** argv) {
     });
     std::optional<vp::AbsolutePoseSubscription> fixes;
     if (fixes_out.is_open())
-      fixes.emplace(participant.get(), [&](const v2vlp::msg::AbsolutePose& p) {
+      fixes.emplace(participant->get(), [&](const v2vlp::msg::AbsolutePose& p) {
         const std::string row = v2vlp::app::fixes_csv_row(p);
         std::lock_guard<std::mutex> lock(mutex);
         fixes_out << row << '\n';

@@ -50,6 +50,7 @@ int run_vehicle(int argc, char** argv) {
   v2vlp::app::add_dds_options(opts, dds);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
+  dds.validate();
   if (!(std::isfinite(rate) && rate > 0.0)) throw std::invalid_argument("--rate must be finite and > 0");
   if (!(std::isfinite(wait_timeout) && wait_timeout >= 0.0)) throw std::invalid_argument("--wait-timeout must be >= 0");
   if (!(drop >= 0.0 && drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
@@ -64,10 +65,10 @@ int run_vehicle(int argc, char** argv) {
 
   const std::string profiles_file = dds.load_profiles();
   std::cerr << "v2vlp vehicle: QoS profiles " << profiles_file << "\n";
-  vp::OwnedParticipant participant(dds.domain, dds.participant_profile);
+  const auto participant = dds.make_participant();
   {
-    vp::BeaconPublisher beacons(participant.get());
-    vp::PhotodiodePublisher samples(participant.get());
+    vp::BeaconPublisher beacons(participant->get());
+    vp::PhotodiodePublisher samples(participant->get());
     std::signal(SIGINT, on_vehicle_signal);
     std::signal(SIGTERM, on_vehicle_signal);
 
