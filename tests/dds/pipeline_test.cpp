@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -420,6 +421,61 @@ TEST_F(PipelineTest, TheVehicleFollowsTheXmlProfileAReliableReaderOfBestEffortBe
     EXPECT_GT(reliable.received(), 0u);
     EXPECT_EQ(reliable.incompatible_qos_events(), 0);
   }
+}
+
+// DDS-Security on the command line: every command with `--security DIR --identity NAME` (the
+// recorder with a subscribe-only identity), the PKI made at test time by make_security.sh. A
+// recorder without --security on the same domain records nothing.
+TEST_F(PipelineTest, SecuredCommandsTurnALogIntoCorrectPosesThatAPlainRecorderNeverSees) {
+  const std::string pki = (dir_ / "pki").string();
+  const std::string make = std::string("bash '") + V2VLP_TEST_MAKE_SECURITY + "' '" + pki +
+                           "' --vehicles 2 replay --subscribe-only monitor >'" + (dir_ / "pki.txt").string() + "' 2>&1";
+  ASSERT_EQ(std::system(make.c_str()), 0);
+  scenario_.duration_s = 3.0;  // vehicle 1 turns over [0.5, 2.5] s
+  test::write_replay_log(scenario_, (dir_ / "log").string());
+  auto as = [&](std::vector<std::string> args, const char* identity) {
+    args.insert(args.end(), {"--security", pki, "--identity", identity});
+    return args;
+  };
+  const std::string fleet = (dir_ / "FLEET.json").string();
+  auto plain = start("record_plain", {"record", "--out", (dir_ / "plain.csv").string()});
+  auto record = start("record", as({"record", "--out", (dir_ / "poses.csv").string(), "--until-idle", "3",
+                                    "--first-sample-timeout", kWaitTimeout}, "monitor"));
+  auto loc1 = start("localizer1", as({"localizer", "--fleet", fleet, "--station-id", "1"}, "vehicle1"));
+  auto loc2 = start("localizer2", as({"localizer", "--fleet", fleet, "--station-id", "2"}, "vehicle2"));
+  auto replay = start("vehicle", as({"vehicle", "--fleet", fleet, "--replay", (dir_ / "log").string(), "--rate", kRate,
+                                     "--wait-readers", "2", "--wait-timeout", kWaitTimeout}, "replay"));
+  ASSERT_EQ(replay->wait(), 0);
+  ASSERT_EQ(record->wait(), 0);
+  for (const auto* p : {&loc1, &loc2, &plain}) {
+    (*p)->signal(SIGTERM);
+    EXPECT_EQ((*p)->wait(), 0);
+  }
+  const auto checked = check_against_truth(read_poses());
+  constexpr int kMinPerMethod = 40;  // a 2 s turn at 50 Hz, less the first 0.3 s
+  EXPECT_GE(checked.count({1u, "rx_rotation"}) ? checked.at({1u, "rx_rotation"}) : 0, kMinPerMethod);
+  EXPECT_GE(checked.count({2u, "tx_rotation"}) ? checked.at({2u, "tx_rotation"}) : 0, kMinPerMethod);
+  std::ifstream in(dir_ / "plain.csv");
+  std::string header, row;
+  ASSERT_TRUE(std::getline(in, header));
+  EXPECT_FALSE(std::getline(in, row)) << "the plain recorder got a pose: " << row;
+}
+
+TEST_F(PipelineTest, SecuredCommandsNameAMissingIdentityOrSecurityFileAndExit) {
+  const std::string pki = (dir_ / "pki").string();
+  const std::string fleet = (dir_ / "FLEET.json").string();
+  auto no_identity = start("no_identity", {"localizer", "--fleet", fleet, "--station-id", "1", "--security", pki});
+  EXPECT_EQ(no_identity->wait(), 2);
+  auto no_files = start("no_files", {"record", "--out", (dir_ / "x.csv").string(), "--security", pki, "--identity", "nobody"});
+  EXPECT_EQ(no_files->wait(), 2);
+  auto output = [&](const char* name) {
+    std::ifstream in(dir_ / (std::string(name) + ".txt"));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  EXPECT_NE(output("no_identity").find("--security needs --identity NAME"), std::string::npos) << output("no_identity");
+  EXPECT_NE(output("no_files").find(pki + "/ca_cert.pem does not exist"), std::string::npos) << output("no_files");
 }
 
 }  // namespace
