@@ -35,9 +35,10 @@ using namespace std::chrono_literals;
 using test::wait_until;
 
 constexpr int kBinaryOffset = 0;  // the same range as service_test.cpp: one index per test of this binary
-// Authentication (a handshake per pair of participants) and discovery take about a second here;
-// 10 s only bounds a failure.
-constexpr auto kMatchTimeout = 10s;
+// Authentication (a handshake per pair of participants) and discovery take about a second here,
+// but once more than 10 s under the sanitizers beside a multi-process test on two cores; 20 s
+// only bounds a failure.
+constexpr auto kMatchTimeout = 20s;
 // How long an intruder publishes while nothing may arrive from it; a valid writer's first
 // samples arrive well within it (checked in the same test).
 constexpr auto kIntruderWindow = 2500ms;
