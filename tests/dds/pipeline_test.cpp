@@ -429,7 +429,7 @@ TEST_F(PipelineTest, TheVehicleFollowsTheXmlProfileAReliableReaderOfBestEffortBe
 TEST_F(PipelineTest, SecuredCommandsTurnALogIntoCorrectPosesThatAPlainRecorderNeverSees) {
   const std::string pki = (dir_ / "pki").string();
   const std::string make = std::string("bash '") + V2VLP_TEST_MAKE_SECURITY + "' '" + pki +
-                           "' --vehicles 2 replay --subscribe-only monitor >'" + (dir_ / "pki.txt").string() + "' 2>&1";
+                           "' --vehicles 2 replay --subscribe-only monitor --subscribe-only probe >'" + (dir_ / "pki.txt").string() + "' 2>&1";
   ASSERT_EQ(std::system(make.c_str()), 0);
   scenario_.duration_s = 3.0;  // vehicle 1 turns over [0.5, 2.5] s
   test::write_replay_log(scenario_, (dir_ / "log").string());
@@ -441,8 +441,20 @@ TEST_F(PipelineTest, SecuredCommandsTurnALogIntoCorrectPosesThatAPlainRecorderNe
   auto plain = start("record_plain", {"record", "--out", (dir_ / "plain.csv").string()});
   auto record = start("record", as({"record", "--out", (dir_ / "poses.csv").string(), "--until-idle", "3",
                                     "--first-sample-timeout", kWaitTimeout}, "monitor"));
+  // Secured discovery is a handshake per pair of processes. With all five started at once, about
+  // one run in fifteen here had one pair (the recorder and a localizer) never match, while both
+  // matched everyone else: Fast DDS 2.9 (a race of this kind, a participant authenticating
+  // several at once, was fixed later: eProsima/Fast-DDS PR 4188). So the localizers start one at
+  // a time, each once this process's own secured reader has matched the previous one's writer.
+  participants::load_profiles(std::string(V2VLP_TEST_PROFILES));
+  participants::OwnedParticipant probe(std::stoi(domain_), participants::profile::participant_secure,
+                                       participants::SecurityFiles::from_directory(pki, "probe"));
+  participants::RelativePoseSubscription probe_poses(probe.get(), {});
+  const auto wait_timeout = std::chrono::seconds(std::stoi(kWaitTimeout));
   auto loc1 = start("localizer1", as({"localizer", "--fleet", fleet, "--station-id", "1"}, "vehicle1"));
+  ASSERT_TRUE(test::wait_until([&] { return probe_poses.matched_writers() == 1; }, wait_timeout));
   auto loc2 = start("localizer2", as({"localizer", "--fleet", fleet, "--station-id", "2"}, "vehicle2"));
+  ASSERT_TRUE(test::wait_until([&] { return probe_poses.matched_writers() == 2; }, wait_timeout));
   auto replay = start("vehicle", as({"vehicle", "--fleet", fleet, "--replay", (dir_ / "log").string(), "--rate", kRate,
                                      "--wait-readers", "2", "--wait-timeout", kWaitTimeout}, "replay"));
   ASSERT_EQ(replay->wait(), 0);
