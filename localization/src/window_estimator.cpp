@@ -447,12 +447,21 @@ std::optional<NormalMat> invert_information(const NormalMat& h) {
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
   const StateVec s = diag.cwiseSqrt().cwiseInverse();
   const NormalMat normalised = s.asDiagonal() * h * s.asDiagonal();
-  // Cholesky, with its reciprocal condition estimate as the singularity test: a unit diagonal
-  // puts the largest eigenvalue in [1, dim], so rcond ~ the smallest eigenvalue (what an
-  // eigen-decomposition would test, at a tenth of its cost per window).
+  // Singular when the smallest eigenvalue of the normalised matrix is below kMinEigenvalue. A
+  // Cholesky factor whose reciprocal condition estimate is above kClearlyRegular proves it is not
+  // (the unit diagonal puts the largest eigenvalue in [1, dim], and the 1-norm estimate is within
+  // a factor dim^1.5 of the smallest eigenvalue): most windows take that, at a tenth of the cost
+  // of the eigen-decomposition that decides the rest.
+  constexpr double kMinEigenvalue = 1e-10, kClearlyRegular = 1e-8;
   const Eigen::LLT<NormalMat> llt(normalised);
-  if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-10)) return std::nullopt;
-  const NormalMat inv_n = llt.solve(NormalMat::Identity(h.rows(), h.cols()));
+  NormalMat inv_n;
+  if (llt.info() == Eigen::Success && llt.rcond() > kClearlyRegular) {
+    inv_n = llt.solve(NormalMat::Identity(h.rows(), h.cols()));
+  } else {
+    const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
+    if (!(es.eigenvalues().minCoeff() > kMinEigenvalue)) return std::nullopt;
+    inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+  }
   return NormalMat(s.asDiagonal() * inv_n * s.asDiagonal());
 }
 

@@ -355,7 +355,9 @@ TEST(WindowPoseEstimator, TrackedWindowsAndSnapshotsGiveWhatTheFullSearchGivesUn
     o.on_fit = [&](const WindowFitReport& f) {
       ++fits[f.method];
       if (!f.result.tracked) return;
-      ++tracked[f.method];
+      // Every third tracked fit is redone by the full search (which costs ~20 tracked updates):
+      // about a hundred of each kind, fast enough under the sanitizers too.
+      if (tracked[f.method]++ % 3 != 0) return;
       const auto full = f.solver.estimate(f.problem);
       if (full.status != WindowEstimator::Status::ok) return;
       const double sd_x = std::sqrt(full.covariance(0, 0)), sd_y = std::sqrt(full.covariance(1, 1));
@@ -375,7 +377,8 @@ TEST(WindowPoseEstimator, TrackedWindowsAndSnapshotsGiveWhatTheFullSearchGivesUn
   // (the heading change's sign flipped) tracks 45 % of the snapshots.
   constexpr double kMinTrackedShare = 0.65;
   for (const char* method : {"window", "snapshot"}) {
-    EXPECT_GE(compared[method], kMinTrackedShare * fits[method]) << method << ": tracked " << tracked[method];
+    EXPECT_GE(tracked[method], kMinTrackedShare * fits[method]) << method;
+    EXPECT_GE(compared[method], 100) << method;
     EXPECT_EQ(other_minimum[method], 0) << method;
   }
 }
