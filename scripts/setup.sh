@@ -16,6 +16,8 @@ packages=(
   gnuplot-nox
   openssl
 )
+# More for one configuration (scripts/test.sh's sanitizer pass: clang and its runtimes).
+packages+=(${V2VLP_EXTRA_PACKAGES:-})
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

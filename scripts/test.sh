@@ -5,6 +5,7 @@
 #   scripts/test.sh            both configurations
 #   V2VLP_NO_SANITIZE=1 scripts/test.sh   the plain build only
 #   V2VLP_SANITIZE_ALL=1 scripts/test.sh  the sanitizer pass runs every test too
+#   V2VLP_FUZZ_SECONDS=60 scripts/test.sh each fuzz target that long (default 30)
 # Both passes start the longest tests first (their COST properties in tests/*/CMakeLists.txt),
 # so that one of them does not run alone on one core at the end.
 set -euo pipefail
@@ -24,8 +25,12 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   # the `v2vlp` executable and the tests that run it as a child process: those add the CLI's glue
   # and DDS discovery between processes, which the plain pass above runs, and cost a good part of
   # this pass's build and test time.
+  # clang, with libFuzzer's coverage instrumentation (-fsanitize=fuzzer-no-link): the fuzz targets
+  # of fuzz/ are built in this same tree and run after its tests, instead of a third build.
+  V2VLP_EXTRA_PACKAGES="clang libclang-rt-14-dev libclang-common-14-dev" CC=clang CXX=clang++ \
   CMAKE_BUILD_TYPE=RelWithDebInfo "$here/scripts/setup.sh" "$here/build-asan" -DV2VLP_SANITIZE=ON -DV2VLP_BUILD_BENCH=OFF \
-    -DV2VLP_BUILD_APP=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
+    -DV2VLP_BUILD_APP=OFF -DV2VLP_BUILD_FUZZ=ON -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link \
+    "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
   echo "== tests (ASan + UBSan) =="
   # Not run under the sanitizers (the plain pass above runs them), because each repeats code
   # that shorter tests already run under the sanitizers:
@@ -55,4 +60,8 @@ if [ -z "${V2VLP_NO_SANITIZE:-}" ]; then
   LSAN_OPTIONS="suppressions=$here/scripts/sanitizer-suppressions.txt" \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir "$here/build-asan" --output-on-failure -j "$jobs" --timeout 900 -E "$skip"
+  # Every fuzz target for a bounded time from its seed corpus, two at a time (the README's long
+  # run is scripts/fuzz.sh with more time). A crash fails the run and keeps its input.
+  echo "== fuzzing (libFuzzer, ASan + UBSan) =="
+  V2VLP_FUZZ_BUILD="$here/build-asan" "$here/scripts/fuzz.sh" "${V2VLP_FUZZ_SECONDS:-30}"
 fi
