@@ -296,7 +296,10 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   if (!result) result = solver_.estimate(problem);
   const WindowEstimator::Result& r = *result;
   const bool published = accept(r, "window", t_ref, n.ego_station_id, id, out);
-  if (options_.on_fit) options_.on_fit({"window", t_ref, n.ego_station_id, id, solver_, problem, r, published});
+  if (options_.on_fit)
+    options_.on_fit({"window", t_ref, n.ego_station_id, id, solver_, problem, r, published, compass,
+                     std::sqrt(options_.heading_bias_prior_sigma_rad * options_.heading_bias_prior_sigma_rad +
+                               compass_white_variance)});
   if (published) {
     n.previous = Previous{t_ref, r.state, r.alternatives, r.nuisance};
     if (r.status == WindowEstimator::Status::ok)
@@ -349,7 +352,11 @@ void WindowPoseEstimator::estimate_snapshot(std::uint32_t id, Neighbour& n, std:
   if (!result) result = solver_.estimate(problem);
   const WindowEstimator::Result& r = *result;
   const bool published = accept(r, "snapshot", ref.time_s, n.ego_station_id, id, out);
-  if (options_.on_fit) options_.on_fit({"snapshot", ref.time_s, n.ego_station_id, id, solver_, problem, r, published});
+  // Both compasses' one reading each.
+  if (options_.on_fit)
+    options_.on_fit({"snapshot", ref.time_s, n.ego_station_id, id, solver_, problem, r, published, compass,
+                     std::sqrt(options_.heading_bias_prior_sigma_rad * options_.heading_bias_prior_sigma_rad +
+                               2.0 * options_.compass_white_sigma_rad * options_.compass_white_sigma_rad)});
   if (published) {
     Instant at = ref;
     at.readings.clear();

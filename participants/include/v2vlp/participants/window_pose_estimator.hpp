@@ -54,6 +54,12 @@ struct WindowFitReport {
   const WindowProblem& problem;
   const WindowEstimator::Result& result;
   bool published;
+  // The compasses' relative heading at the reference time (neighbour minus ego, no learned bias
+  // removed) and its standard deviation about the true one before any learning: the bias prior
+  // (heading_bias_prior_sigma_rad) and both compasses' white noise as the fit smoothed it [rad].
+  // What the vehicles claim, for a check of the claim against the light (MisbehaviourDetector).
+  double compass_heading;
+  double compass_heading_sigma;
 };
 
 struct WindowPoseEstimatorOptions {
