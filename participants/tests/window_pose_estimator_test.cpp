@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "../../localization/tests/window_sim.hpp"
+#include "drive.hpp"
 #include "rotation_scenario.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
@@ -21,6 +22,11 @@ namespace {
 
 using namespace v2vlp;
 using namespace v2vlp::participants;
+using v2vlp::test::random_pair;
+using v2vlp::test::run;
+using v2vlp::test::Stream;
+using v2vlp::test::truth;
+using v2vlp::test::Vehicle;
 using v2vlp::testing::Motion;
 using v2vlp::testing::Scene;
 
@@ -28,103 +34,6 @@ using v2vlp::testing::Scene;
 // exact for the constant yaw rates of these scenes, and no odometry enters. What remains is the
 // LM tolerance (relative step 1e-10) on metre-sized states: 1e-6 m leaves wide room.
 constexpr double kSnapshotTolerance = 1e-6;
-
-struct Stream {
-  std::vector<RelativePoseEstimate> poses;
-  EstimatorStats stats;
-  std::vector<std::uint32_t> neighbours_at_end;
-};
-
-struct Vehicle {
-  VehicleConfig config;
-  Motion motion;
-  double visible_until_s = 1e300;  // its light stops reaching the ego after this time
-};
-
-// The stream of one ego and its neighbours over [0, duration]: every vehicle's beacons (exact or
-// with a compass), every visible (neighbour LED, ego photodiode) reading (noiseless or with the
-// receiver noise), through a FrameMatcher into `estimator`, in time order.
-Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, double duration_s, PoseEstimator& estimator,
-        Rng* rng = nullptr, const ShotThermalParams* noise = nullptr, double compass_white = 0.0,
-        double compass_bias_sigma = 0.0, double beacon_period_s = 0.05, const OdometryNoise* odometry = nullptr,
-        double declared_disp_std_m = 0.0, const std::function<double(double t, double rss)>& distort = {}) {
-  struct Timed {
-    double t;
-    bool beacon;
-    BeaconData b;
-    PhotodiodeData p;
-  };
-  std::vector<Timed> events;
-  auto add_beacons = [&](const Vehicle& v) {
-    Scene s;
-    s.t_ref = duration_s;
-    s.window_s = duration_s;
-    s.beacon_period = beacon_period_s;
-    std::optional<CompassNoise> compass;
-    if (rng && (compass_white > 0.0 || compass_bias_sigma > 0.0)) compass.emplace(compass_bias_sigma, compass_white, *rng);
-    const auto bs = s.beacons(v.motion, compass ? &*compass : nullptr, rng, odometry);
-    for (std::size_t k = 0; k < bs.size(); ++k)
-      events.push_back({bs[k].time_s, true,
-                        make_beacon(v.config, bs[k].time_s, yaw_to_heading_deg(bs[k].yaw), bs[k].displacement,
-                                    k == 0 ? -1.0 : declared_disp_std_m),
-                        {}});
-  };
-  add_beacons(ego);
-  for (const auto& n : neighbours) {
-    add_beacons(n);
-    Scene s;
-    s.ego = ego.config;
-    s.neighbour = n.config;
-    s.ego_motion = ego.motion;
-    s.neighbour_motion = n.motion;
-    s.t_ref = duration_s;
-    s.window_s = duration_s;
-    for (const auto& o : s.observations(noise, rng)) {
-      if (o.time_s > n.visible_until_s || !(o.rss_w > 0.0)) continue;
-      const double rss = distort ? distort(o.time_s, o.rss_w) : o.rss_w;
-      events.push_back({o.time_s, false, {}, {ego.config.station_id, o.detector_id, n.config.station_id, o.led_id, o.time_s, rss}});
-    }
-  }
-  // Beacons before the samples of the same time, as a vehicle sends them.
-  std::stable_sort(events.begin(), events.end(), [](const Timed& a, const Timed& b) {
-    if (a.t != b.t) return a.t < b.t;
-    return a.beacon && !b.beacon;
-  });
-  FrameMatcher matcher(ego.config, {}, {});
-  Stream r;
-  auto feed = [&](const std::vector<MatchedSample>& matched) {
-    for (const auto& m : matched)
-      for (auto& p : estimator.add(m)) r.poses.push_back(std::move(p));
-  };
-  for (const auto& e : events) feed(e.beacon ? matcher.add_beacon(e.b) : matcher.add_sample(e.p));
-  r.stats = estimator.stats();
-  if (auto* w = dynamic_cast<WindowPoseEstimator*>(&estimator)) r.neighbours_at_end = w->neighbours();
-  return r;
-}
-
-RelativeState truth(const Vehicle& ego, const Vehicle& neighbour, double t) {
-  const Pose2 e = ego.motion.at(t), n = neighbour.motion.at(t);
-  return {e.to_body(n.position), wrap_pi(n.yaw - e.yaw)};
-}
-
-// A follower (ego) behind a leader in traffic: random speeds, gaps, lateral offsets, headings
-// anywhere (including across +-pi) and gentle constant yaw rates (both on the same bend).
-std::pair<Vehicle, Vehicle> random_pair(Rng& rng, bool multiface) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  Vehicle ego, leader;
-  ego.config = v2vlp::testing::car_with_front_receiver(1, multiface);
-  leader.config = v2vlp::testing::car_with_tail_lights(2);
-  ego.motion.yaw0 = -kPi + 2.0 * kPi * u(rng);
-  ego.motion.speed = 5.0 + 10.0 * u(rng);
-  ego.motion.yaw_rate = -0.1 + 0.2 * u(rng);
-  const Pose2 start{Eigen::Vector2d::Zero(), ego.motion.yaw0};
-  // Gap between the centres: 4.5 m of car plus 3..8 m nose to tail.
-  leader.motion.p0 = start.to_world(Eigen::Vector2d(7.5 + 5.0 * u(rng), -1.0 + 2.0 * u(rng)));
-  leader.motion.yaw0 = wrap_pi(ego.motion.yaw0 + deg_to_rad(-5.0 + 10.0 * u(rng)));
-  leader.motion.speed = ego.motion.speed + (-0.7 + 1.4 * u(rng));
-  leader.motion.yaw_rate = ego.motion.yaw_rate + (-0.02 + 0.04 * u(rng));
-  return {ego, leader};
-}
 
 std::vector<RelativePoseEstimate> only(const std::vector<RelativePoseEstimate>& poses, const std::string& method) {
   std::vector<RelativePoseEstimate> out;
