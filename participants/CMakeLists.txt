@@ -5,6 +5,7 @@ add_library(v2vlp_participants
   src/frame_matcher.cpp
   src/estimator.cpp
   src/window_pose_estimator.cpp
+  src/misbehaviour.cpp
   src/fixed_light_tracker.cpp
   src/replay_log.cpp
   src/wire.cpp

@@ -4,6 +4,7 @@ add_executable(v2vlp_participants_tests
   frame_matcher_test.cpp
   estimator_test.cpp
   window_pose_estimator_test.cpp
+  misbehaviour_test.cpp
   fixed_light_tracker_test.cpp
   replay_log_test.cpp
   wire_test.cpp

@@ -2,8 +2,8 @@
 // Drives from the forward model (localization/tests/window_sim.hpp) as the localization service
 // sees them: every vehicle's beacons (exact or with a compass and odometry noise) and every
 // visible (neighbour LED, ego photodiode) reading (noiseless or with the receiver noise), in time
-// order; and the service's pipeline without DDS: FrameMatcher, then the estimator. Shared by the
-// estimator tests.
+// order; and the service's pipeline without DDS: FrameMatcher, then (optionally) the
+// MisbehaviourDetector, then the estimator. Shared by the estimator and misbehaviour tests.
 
 #include <algorithm>
 #include <cstdint>
@@ -16,6 +16,7 @@
 #include "../../localization/tests/window_sim.hpp"
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
+#include "v2vlp/participants/misbehaviour.hpp"
 #include "v2vlp/participants/window_pose_estimator.hpp"
 
 namespace v2vlp::test {
@@ -26,6 +27,7 @@ using participants::BeaconData;
 using participants::EstimatorStats;
 using participants::FrameMatcher;
 using participants::MatchedSample;
+using participants::MisbehaviourDetector;
 using participants::PhotodiodeData;
 using participants::PoseEstimator;
 using participants::RelativePoseEstimate;
@@ -107,18 +109,44 @@ inline std::vector<DriveEvent> drive_events(const Vehicle& ego, const std::vecto
   return events;
 }
 
-// The service's pipeline over the events: the matcher, then the estimator.
-inline Stream feed(const VehicleConfig& ego, const std::vector<DriveEvent>& events, PoseEstimator& estimator) {
+// The service's pipeline over the events: the matcher, then (when given) the detector, which
+// sees every accepted beacon before the samples it completes, keeps the samples of excluded
+// neighbours from the estimator and removes the poses it withholds. Its window fits reach the
+// detector through the estimator's on_fit (with_detector).
+inline Stream feed(const VehicleConfig& ego, const std::vector<DriveEvent>& events, PoseEstimator& estimator,
+                   MisbehaviourDetector* detector = nullptr) {
   FrameMatcher matcher(ego, {}, {});
   Stream r;
   auto pass = [&](const std::vector<MatchedSample>& matched) {
-    for (const auto& m : matched)
-      for (auto& p : estimator.add(m)) r.poses.push_back(std::move(p));
+    for (const auto& m : matched) {
+      if (detector && !detector->admit(m)) continue;
+      auto poses = estimator.add(m);
+      if (detector) poses = detector->filter(std::move(poses));
+      for (auto& p : poses) r.poses.push_back(std::move(p));
+    }
   };
-  for (const auto& e : events) pass(e.beacon ? matcher.add_beacon(e.b) : matcher.add_sample(e.p));
+  for (const auto& e : events) {
+    if (!e.beacon) {
+      pass(matcher.add_sample(e.p));
+      continue;
+    }
+    const auto accepted = matcher.stats().beacons_accepted;
+    auto matched = matcher.add_beacon(e.b);
+    if (detector && matcher.stats().beacons_accepted > accepted) detector->add_beacon(e.b);
+    pass(matched);
+  }
   r.stats = estimator.stats();
   if (auto* w = dynamic_cast<WindowPoseEstimator*>(&estimator)) r.neighbours_at_end = w->neighbours();
   return r;
+}
+
+// Window options whose fits also go to `detector` (as the service wires them).
+inline WindowPoseEstimatorOptions with_detector(WindowPoseEstimatorOptions o, MisbehaviourDetector& detector) {
+  o.on_fit = [&detector, app = o.on_fit](const WindowFitReport& f) {
+    detector.add_fit(f);
+    if (app) app(f);
+  };
+  return o;
 }
 
 // The stream of one ego and its neighbours over [0, duration] through a FrameMatcher into
@@ -161,6 +189,20 @@ inline std::pair<Vehicle, Vehicle> random_pair(Rng& rng, bool multiface) {
   leader.motion.speed = ego.motion.speed + (-0.7 + 1.4 * u(rng));
   leader.motion.yaw_rate = ego.motion.yaw_rate + (-0.02 + 0.04 * u(rng));
   return {ego, leader};
+}
+
+// A car in the next lane to the left, `ahead_m` of arc ahead of the ego on the ego's path: on
+// the ego's bend, 3.5 m inside or outside it (the same centre of turn), with two tail lights.
+inline Vehicle next_lane(const Vehicle& ego, std::uint32_t station_id, double ahead_m) {
+  constexpr double kLane = 3.5;
+  Vehicle other;
+  other.config = v2vlp::testing::car_with_tail_lights(station_id);
+  const Pose2 at = ego.motion.at(ahead_m / ego.motion.speed);
+  other.motion.p0 = at.to_world(Eigen::Vector2d(0.0, kLane));
+  other.motion.yaw0 = at.yaw;
+  other.motion.yaw_rate = ego.motion.yaw_rate;
+  other.motion.speed = ego.motion.speed - kLane * ego.motion.yaw_rate;
+  return other;
 }
 
 }  // namespace v2vlp::test
