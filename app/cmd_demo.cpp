@@ -188,6 +188,10 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
             << " uncertain, " << e.degenerate << " degenerate, " << e.not_converged << " not converged, "
             << e.no_observations << " no usable reading; not fitted: " << e.too_few_readings << " too few readings"
             << std::endl;
+  // Honest SUMO traffic: a flag here is a false alarm of the misbehaviour detector.
+  const vp::MisbehaviourStats& m = stats.misbehaviour;
+  std::cerr << label << m.flagged << " neighbours flagged as misbehaving (" << m.violations() << " violations), "
+            << m.poses_withheld << " poses withheld" << std::endl;
   return out;
 }
 

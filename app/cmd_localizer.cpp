@@ -31,6 +31,11 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
      << ", degenerate " << s.estimator.degenerate << ", no solution " << s.estimator.no_solution << "; window fits "
      << s.estimator.fits << ", ambiguous " << s.estimator.ambiguous << ", poor fit " << s.estimator.poor_fit << ", uncertain " << s.estimator.uncertain
      << ", not converged " << s.estimator.not_converged << ", too few readings " << s.estimator.too_few_readings << ")";
+  const auto& m = s.misbehaviour;
+  os << ", misbehaving neighbours flagged " << m.flagged << " (heading jumps " << m.heading_jumps << ", speed jumps "
+     << m.speed_jumps << ", sideways " << m.sideways << ", misfits " << m.misfits << ", heading disagreements "
+     << m.heading_disagreements << "; poses withheld " << m.poses_withheld << ", samples withheld "
+     << m.samples_withheld << ")";
   const auto& f = s.fixed_lights;
   if (f.instants)
     os << ", fixed-light fixes " << s.absolute_poses_published << "/" << f.instants << " (degenerate " << f.degenerate

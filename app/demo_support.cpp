@@ -348,6 +348,7 @@ void add_stats(vp::ServiceStats& sum, const vp::ServiceStats& s) {
   sum.publish_failures += s.publish_failures;
   sum.fixed_lights += s.fixed_lights;
   sum.absolute_poses_published += s.absolute_poses_published;
+  sum.misbehaviour += s.misbehaviour;
 }
 }  // namespace
 

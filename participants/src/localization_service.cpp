@@ -51,7 +51,9 @@ class LocalizationService::Listener : public dds::DataReaderListener {
 };
 
 namespace {
-std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& options, const VehicleConfig& ego) {
+// observe: called with every window fit, before the application's own on_fit.
+std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& options, const VehicleConfig& ego,
+                                              std::function<void(const WindowFitReport&)> observe) {
   if (options.make_estimator) {
     auto e = options.make_estimator();
     if (!e) throw std::invalid_argument("LocalizationServiceOptions.make_estimator returned no estimator");
@@ -61,8 +63,14 @@ std::unique_ptr<PoseEstimator> make_estimator(const LocalizationServiceOptions& 
   for (const auto& name : options.estimators) {
     if (name == "two_sample")
       list.push_back(std::make_unique<TwoSampleEstimator>(options.two_sample));
-    else if (name == "window")
-      list.push_back(std::make_unique<WindowPoseEstimator>(ego, options.window));
+    else if (name == "window") {
+      WindowPoseEstimatorOptions window = options.window;
+      window.on_fit = [observe, app = options.window.on_fit](const WindowFitReport& r) {
+        observe(r);
+        if (app) app(r);
+      };
+      list.push_back(std::make_unique<WindowPoseEstimator>(ego, window));
+    }
     else
       throw std::invalid_argument("LocalizationServiceOptions.estimators: unknown estimator \"" + name +
                                   "\" (known: two_sample, window)");
@@ -87,7 +95,9 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
     : station_id_(ego.station_id),
       log_(options.log),
       matcher_(ego, options.matcher, options.log),
-      estimator_(make_estimator(options, ego)),
+      misbehaviour_(ego.station_id, options.misbehaviour),
+      // Called inside estimator_->add(), with mutex_ held.
+      estimator_(make_estimator(options, ego, [this](const WindowFitReport& r) { misbehaviour_.add_fit(r); })),
       lights_(!options.fixed_lights.empty() && ego.roof
                   ? std::make_unique<FixedLightTracker>(ego, options.fixed_lights, options.fixed_light)
                   : nullptr),
@@ -169,12 +179,18 @@ ServiceStats LocalizationService::stats() const {
   s.input = matcher_.stats();
   s.estimator = estimator_->stats();
   if (lights_) s.fixed_lights = lights_->stats();
+  s.misbehaviour = misbehaviour_.stats();
   return s;
 }
 
 void LocalizationService::handle_beacon(const BeaconData& beacon) {
   std::lock_guard<std::mutex> lock(mutex_);
-  publish(matcher_.add_beacon(beacon));
+  // The detector judges what the matcher accepted, before the samples this beacon completes
+  // (interpolated on it) go on: a beacon that flags its station withholds them.
+  const std::uint64_t accepted = matcher_.stats().beacons_accepted;
+  auto matched = matcher_.add_beacon(beacon);
+  if (matcher_.stats().beacons_accepted > accepted) misbehaviour_.add_beacon(beacon);
+  publish(matched);
 }
 
 void LocalizationService::handle_sample(const PhotodiodeData& sample) {
@@ -198,7 +214,8 @@ void LocalizationService::publish(const AbsolutePoseEstimate& fix) {
 void LocalizationService::publish(const std::vector<MatchedSample>& matched) {
   // Called with mutex_ held; writing to another topic does not call back into this service.
   for (const auto& m : matched) {
-    for (const auto& pose : estimator_->add(m)) {
+    if (!misbehaviour_.admit(m)) continue;  // an excluded neighbour's
+    for (const auto& pose : misbehaviour_.filter(estimator_->add(m))) {
       msg::RelativePose out = to_msg(pose);
       if (pose_writer_->writer().write(&out))
         ++counters_.poses_published;

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include "drive.hpp"
 #include "fixed_lights_scene.hpp"
 #include "rotation_scenario.hpp"
 #include "test_domain.hpp"
@@ -213,6 +214,86 @@ TEST_F(ServiceTest, PublishesTheVehiclesOwnPositionFromTheFixedLightsOfItsMap) {
     const int k = static_cast<int>(std::lround(p.time_s() / 0.01));
     EXPECT_LT((Eigen::Vector2d(p.east_m(), p.north_m()) - where(k)).norm(), kPoseTolerance) << "instant " << k;
   }
+}
+
+// A spoofer on its own participant publishes the beacons of the car ahead (whose own do not reach
+// the ego), claiming a heading 30 deg off, while that car's light carries its id to the ego's
+// multi-face receiver; a car in the next lane is honest. Without the detector the estimators
+// publish poses built on the lie (the light fits, pulled by the heading prior); the service must
+// publish none of the spoofed id, keep publishing the honest car's, and count.
+TEST_F(ServiceTest, PublishesNoPoseOfANeighbourWhoseSpoofedBeaconsContradictItsLightAndCountsIt) {
+  constexpr std::uint32_t kSpoofed = 2, kHonest = 3;
+  // 3.5 s of driving: the lie is flagged after 2 s of inconsistent fits (persistence_s).
+  constexpr double kDuration = 3.5;
+  OwnedParticipant vehicle_side(domain()), spoofer_side(domain()), service_side(domain());
+  BeaconPublisher beacons(vehicle_side.get());
+  PhotodiodePublisher samples(vehicle_side.get());
+  BeaconPublisher forged(spoofer_side.get());
+  std::mutex mutex;
+  std::vector<msg::RelativePose> received;
+  RelativePoseSubscription poses(vehicle_side.get(), [&](const msg::RelativePose& p) {
+    std::lock_guard<std::mutex> lock(mutex);
+    received.push_back(p);
+  });
+  Rng rng(21);
+  auto [ego, leader] = test::random_pair(rng, /*multiface=*/true);
+  const double ahead = Pose2{ego.motion.p0, ego.motion.yaw0}.to_body(leader.motion.p0).x();
+  const test::Vehicle honest = test::next_lane(ego, kHonest, ahead + 2.0);
+  // The sensors as the bridge simulates them (night, 0.5 deg compasses, the odometry).
+  const ShotThermalParams receiver = WindowPoseEstimatorOptions::default_receiver_noise();
+  const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
+  test::DriveNoise noise;
+  noise.receiver = &receiver;
+  noise.compass_white = noise.compass_bias_sigma = deg_to_rad(0.5);
+  noise.odometry = &odometry;
+  noise.declared_disp_std_m = odometry.odometry_sigma_m(noise.beacon_period_s);
+  const auto events = test::drive_events(ego, {leader, honest}, kDuration, noise, &rng);
+
+  LocalizationService service(service_side.get(), ego.config, {});
+  ASSERT_TRUE(wait_until([&] { return beacons.matched_readers() >= 1 && forged.matched_readers() >= 1 &&
+                                      samples.matched_readers() >= 1 && service.matched_beacon_writers() >= 2 &&
+                                      service.matched_photodiode_writers() >= 1 && poses.matched_writers() >= 1; },
+                         kMatchTimeout));
+  std::uint64_t published = 0;
+  for (const auto& e : events) {
+    if (!e.beacon) {
+      samples.publish(e.p);
+      ++published;
+      std::this_thread::sleep_for(1ms);  // paced like a sensor, for the best-effort reader's history
+    } else if (e.b.station_id == kSpoofed) {
+      BeaconData lie = e.b;
+      lie.heading_deg = wrap_360(lie.heading_deg + 30.0);
+      forged.publish(lie);
+    } else {
+      beacons.publish(e.b);
+    }
+  }
+  // Best effort may lose a few samples: done when the service has seen nearly all and no more come.
+  std::uint64_t seen = 0;
+  ASSERT_TRUE(wait_until([&] {
+    const std::uint64_t now = service.stats().input.samples_received;
+    const bool settled = now == seen && now >= published * 9 / 10;
+    seen = now;
+    if (!settled) std::this_thread::sleep_for(100ms);
+    return settled;
+  }, kMatchTimeout)) << seen << " of " << published << " samples";
+  const ServiceStats st = service.stats();
+  EXPECT_GE(st.misbehaviour.flagged, 1u);
+  EXPECT_GT(st.misbehaviour.heading_disagreements, 0u);
+  EXPECT_GT(st.misbehaviour.poses_withheld, 0u);
+  EXPECT_EQ(st.misbehaviour.heading_jumps + st.misbehaviour.speed_jumps + st.misbehaviour.sideways, 0u)
+      << "the lie is steady: only the light shows it";
+  ASSERT_TRUE(wait_until([&] { std::lock_guard<std::mutex> l(mutex); return received.size() >= st.poses_published; },
+                         kMatchTimeout));
+  std::lock_guard<std::mutex> lock(mutex);
+  int spoofed = 0, honest_ok = 0;
+  for (const auto& p : received) {
+    if (p.neighbour_station_id() == kSpoofed) ++spoofed;
+    if (p.neighbour_station_id() == kHonest && p.status() == "ok") ++honest_ok;
+  }
+  EXPECT_EQ(spoofed, 0) << "poses of the spoofed neighbour published";
+  // 3.5 s at 10 Hz, a window and a snapshot pose each: ~70; half of them asserted.
+  EXPECT_GT(honest_ok, 35);
 }
 
 // A vehicle that leaves: its beacon instance is disposed, and a reader sees that at once.

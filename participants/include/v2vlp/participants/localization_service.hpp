@@ -3,7 +3,8 @@
 // subscribes to every station's beacons (the neighbours' and this vehicle's own, for its heading)
 // and to this vehicle's photodiode samples, matches them (FrameMatcher), feeds the estimator
 // (PoseEstimator; by default the two-sample solvers and the windowed estimator side by side) and
-// publishes "v2vlp/relative_pose". Given a map of fixed lights (tunnel, garage, street lights)
+// publishes "v2vlp/relative_pose". Neighbours whose beacons contradict physics or their own light
+// are flagged and excluded (MisbehaviourDetector): none of their poses is published. Given a map of fixed lights (tunnel, garage, street lights)
 // and a vehicle with a roof photodiode, it also locates the vehicle itself from the lights it
 // sees (FixedLightTracker) and publishes "v2vlp/absolute_pose".
 //
@@ -26,6 +27,7 @@
 #include "v2vlp/participants/estimator.hpp"
 #include "v2vlp/participants/fixed_light_tracker.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
+#include "v2vlp/participants/misbehaviour.hpp"
 #include "v2vlp/participants/profiles.hpp"
 #include "v2vlp/participants/publishers.hpp"
 #include "v2vlp/participants/window_pose_estimator.hpp"
@@ -47,8 +49,13 @@ struct LocalizationServiceOptions {
   // `two_sample`) and "window" (WindowPoseEstimator with `window`: the "window" and "snapshot"
   // methods). Each sample goes to all of them; their poses are published side by side.
   std::vector<std::string> estimators = {"two_sample", "window"};
-  // A custom estimator instead of `estimators`, when set.
+  // A custom estimator instead of `estimators`, when set (the misbehaviour detector then judges
+  // the beacons' kinematics only: it sees no window fits).
   std::function<std::unique_ptr<PoseEstimator>()> make_estimator;
+  // Which neighbours are excluded, and for how long (enabled = false: none). The detector sees
+  // every beacon the matcher accepted and every fit of the "window" estimator (through
+  // window.on_fit, before any on_fit of the application's, which is still called).
+  MisbehaviourOptions misbehaviour;
   std::string beacon_reader_profile = profile::beacon_reader;
   std::string photodiode_reader_profile = profile::photodiode_reader;
   std::string relative_pose_writer_profile = profile::relative_pose_writer;
@@ -71,6 +78,7 @@ struct ServiceStats {
   std::uint64_t publish_failures = 0;
   FixedLightStats fixed_lights;           // zero without a light map
   std::uint64_t absolute_poses_published = 0;
+  MisbehaviourStats misbehaviour;
 };
 
 class LocalizationService {
@@ -100,6 +108,7 @@ class LocalizationService {
   LogSink log_;
   mutable std::mutex mutex_;  // the readers' listeners run on DDS threads
   FrameMatcher matcher_;
+  MisbehaviourDetector misbehaviour_;  // before estimator_, whose on_fit reports to it
   std::unique_ptr<PoseEstimator> estimator_;
   std::unique_ptr<FixedLightTracker> lights_;  // with a light map and a roof detector
   ServiceStats counters_;
