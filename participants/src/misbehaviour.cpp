@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -44,14 +43,6 @@ const MisbehaviourOptions& validated(const MisbehaviourOptions& o) {
   non_negative(o.probation_s, "probation_s");
   positive(o.history_s, "history_s");
   return o;
-}
-
-// Standard deviation of the position along its worst axis (NaN when unknown).
-double worst_sigma(const Eigen::Matrix3d& c) {
-  const Eigen::Matrix2d p = c.topLeftCorner<2, 2>();
-  if (!p.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-  const double var = 0.5 * p.trace() + std::sqrt(0.25 * std::pow(p(0, 0) - p(1, 1), 2) + p(0, 1) * p(0, 1));
-  return std::sqrt(std::max(0.0, var));
 }
 
 }  // namespace
@@ -173,7 +164,7 @@ void MisbehaviourDetector::add_fit(const WindowFitReport& f) {
 
   bool judged = false, inconsistent = false;
   // The LED claims: the readings of a fit that locates the neighbour test them.
-  const double sigma = worst_sigma(r.covariance);
+  const double sigma = worst_position_sigma(r.covariance);
   if (r.degrees_of_freedom > 0 && sigma <= options_.max_position_sigma_m && std::isfinite(r.chi2)) {
     judged = true;
     if (r.chi2 > options_.max_chi2_per_dof * r.degrees_of_freedom) {

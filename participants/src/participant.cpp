@@ -19,12 +19,6 @@ void check_domain(int domain_id) {
                                 std::to_string(kMaxDomainId) + "]");
 }
 
-bool has_property(const dds::DomainParticipantQos& qos, const char* name) {
-  for (const auto& p : qos.properties().properties())
-    if (p.name() == name) return true;
-  return false;
-}
-
 }  // namespace
 
 OwnedParticipant::OwnedParticipant(int domain_id, const std::string& participant_profile) {

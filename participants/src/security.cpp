@@ -1,5 +1,6 @@
 #include "v2vlp/participants/security.hpp"
 
+#include <algorithm>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <filesystem>
 #include <fstream>
@@ -80,14 +81,14 @@ void SecurityFiles::apply(dds::DomainParticipantQos& qos) const {
   set_property(qos, sp::crypto_plugin, sp::crypto_plugin_value);
 }
 
+bool has_property(const dds::DomainParticipantQos& qos, const std::string& name) {
+  const auto& props = qos.properties().properties();
+  return std::any_of(props.begin(), props.end(), [&](const auto& p) { return p.name() == name; });
+}
+
 bool security_enabled(const dds::DomainParticipantQos& qos) {
-  for (const auto& p : qos.properties().properties()) {
-    const std::string& n = p.name();
-    if (n == security_property::auth_plugin || n == security_property::access_plugin ||
-        n == security_property::crypto_plugin)
-      return true;
-  }
-  return false;
+  return has_property(qos, security_property::auth_plugin) || has_property(qos, security_property::access_plugin) ||
+         has_property(qos, security_property::crypto_plugin);
 }
 
 }  // namespace v2vlp::participants

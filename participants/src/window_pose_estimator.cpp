@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <optional>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -56,6 +57,13 @@ bool usable(const WindowEstimator::Result& r) {
 }
 
 }  // namespace
+
+double worst_position_sigma(const Eigen::Matrix3d& c) {
+  const Eigen::Matrix2d p = c.topLeftCorner<2, 2>();
+  if (!p.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  const double var = 0.5 * p.trace() + std::sqrt(0.25 * std::pow(p(0, 0) - p(1, 1), 2) + p(0, 1) * p(0, 1));
+  return std::sqrt(std::max(0.0, var));
+}
 
 // The relative state at instant `from` moved to instant `to` by both vehicles' compasses and
 // odometry (world axes): a start for the next fit, which corrects what the sensors got wrong.
@@ -163,9 +171,7 @@ bool WindowPoseEstimator::accept(const WindowEstimator::Result& r, const char* m
   }
   // The worst axis of the position covariance: readings near the noise floor fit a pose 100 m
   // away about as well as the true one, and say so through a covariance of metres.
-  const Eigen::Matrix2d cov = r.covariance.topLeftCorner<2, 2>();
-  const double worst_var = 0.5 * cov.trace() + std::sqrt(0.25 * std::pow(cov(0, 0) - cov(1, 1), 2) + cov(0, 1) * cov(0, 1));
-  if (!(worst_var <= options_.max_position_sigma_m * options_.max_position_sigma_m)) {
+  if (!(worst_position_sigma(r.covariance) <= options_.max_position_sigma_m)) {
     ++stats_.uncertain;
     return false;
   }

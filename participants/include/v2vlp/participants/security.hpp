@@ -56,5 +56,7 @@ struct SecurityFiles {
 
 // True when `qos` names any of the security plugins (e.g. a profile like v2vlp_participant_secure).
 bool security_enabled(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+// True when `qos` has a property of that name (security_property::*).
+bool has_property(const eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& name);
 
 }  // namespace v2vlp::participants

@@ -45,6 +45,10 @@
 
 namespace v2vlp::participants {
 
+// Standard deviation of a fit's position along its worst axis (the larger eigenvalue of the
+// covariance's x-y block); NaN when that block is not finite.
+double worst_position_sigma(const Eigen::Matrix3d& covariance);
+
 // One fit as it happened: what the estimator solved and what came out.
 struct WindowFitReport {
   const char* method;  // "window" or "snapshot"
