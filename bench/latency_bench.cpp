@@ -17,10 +17,11 @@
 // unkeyed topic; every v2vlp topic, and so the ping-pong, is keyed.
 //
 // Pace: one sample per --period-us, and never before the previous one's response arrived (or
-// timed out), so the writers never queue. The two paths alternate sample by sample, so that a
-// change of load on the machine (it may be shared) meets both alike. The first --warmup samples
-// of each path are left out (the window estimator needs a full window; Fast DDS its first
-// allocations).
+// timed out), so the writers never queue. The two paths alternate in blocks (--block), so that a
+// change of load on the machine meets both; not sample by sample, which ran each ping right after
+// the service's work and made the baseline slower than alone (ours/ping-pong below one). The
+// first --warmup samples of each path are left out (the window estimator needs a full window;
+// Fast DDS its first allocations).
 //
 // The rig (rotation_scenario.hpp): the ego vehicle turns back and forth about its front mount,
 // where its one LED and one photodiode sit, facing a still neighbour 8 m away. Every sample then
@@ -85,6 +86,7 @@ struct Options {
   int samples = 10000;
   int warmup = 500;
   int period_us = 1000;
+  int block = 500;
   int domain = 0;
   std::string transports = "shm,udp";
   std::optional<std::string> profiles;
@@ -478,9 +480,11 @@ TransportResult run_transport(Transport transport, const Options& o) {
 
   for (int i = 0; i < o.warmup; ++i) ours_step(false);
   for (int i = 0; i < o.warmup; ++i) ping_step(false);
-  for (int i = 0; i < o.samples; ++i) {
-    ours_step(true);
-    ping_step(true);
+  for (int done = 0; done < o.samples;) {
+    const int n = std::min(o.block, o.samples - done);
+    for (int i = 0; i < n; ++i) ours_step(true);
+    for (int i = 0; i < n; ++i) ping_step(true);
+    done += n;
   }
   // Let the last poses land before the service's counters are read.
   std::this_thread::sleep_for(50ms);
@@ -585,6 +589,7 @@ int main(int argc, char** argv) {
       "warmup", po::value(&o.warmup)->default_value(o.warmup), "samples per path left out first")(
       "period-us", po::value(&o.period_us)->default_value(o.period_us),
       "one sample per this many microseconds (and never before the previous response)")(
+      "block", po::value(&o.block)->default_value(o.block), "the two paths alternate in blocks of this many samples")(
       "transports", po::value(&o.transports)->default_value(o.transports), "comma-separated: shm, udp")(
       "domain", po::value(&o.domain)->default_value(o.domain), "DDS domain id, 0..232 (keep it to this benchmark)")(
       "profiles", po::value<std::string>()->notifier([&](const std::string& f) { o.profiles = f; }),
@@ -601,7 +606,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     po::notify(vm);
-    if (o.samples < 1 || o.warmup < 0 || o.period_us < 0) throw po::error("counts must be positive");
+    if (o.samples < 1 || o.warmup < 0 || o.period_us < 0 || o.block < 1) throw po::error("counts must be positive");
     if (o.domain < 0 || o.domain > 232) throw po::error("--domain outside 0..232");
     transports = parse_transports(o.transports);
   } catch (const po::error& e) {
