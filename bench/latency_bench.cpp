@@ -30,7 +30,6 @@
 // sample time, on the sample after the instant it estimates; the service writes its poses only
 // after every estimator ran, so those samples' latency includes the fit.
 #include <algorithm>
-#include <atomic>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cmath>
