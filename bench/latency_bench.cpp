@@ -28,7 +28,8 @@
 // pairs with an earlier one for the two-sample estimator (rx rotation), whose pose carries the
 // sample's own time: that pose is the response. The windowed estimator fits once per 0.1 s of
 // sample time, on the sample after the instant it estimates; the service writes its poses only
-// after every estimator ran, so those samples' latency includes the fit.
+// after every estimator ran, so those samples' latency includes the fit. The estimators' own
+// time is measured apart, on the same samples without DDS (estimator_times_us).
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -270,40 +271,6 @@ class Awaiter {
   std::optional<Clock::time_point> arrived_;
 };
 
-// The service's estimators as the service builds them by default (two-sample, then window),
-// with the time each add() takes recorded: the estimator's share of the latency.
-class TimedEstimator final : public vp::PoseEstimator {
- public:
-  explicit TimedEstimator(const VehicleConfig& ego) {
-    std::vector<std::unique_ptr<vp::PoseEstimator>> list;
-    list.push_back(std::make_unique<vp::TwoSampleEstimator>());
-    list.push_back(std::make_unique<vp::WindowPoseEstimator>(ego));
-    inner_ = std::make_unique<vp::CompositeEstimator>(std::move(list));
-  }
-  std::vector<vp::RelativePoseEstimate> add(const vp::MatchedSample& sample) override {
-    const auto start = Clock::now();
-    auto poses = inner_->add(sample);
-    const auto took = Clock::now() - start;
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_time_s_ = sample.time_s;
-    last_took_ = took;
-    return poses;
-  }
-  vp::EstimatorStats stats() const override { return inner_->stats(); }
-  // How long the estimators took on the sample of this time (nullopt: it has not reached them).
-  std::optional<Clock::duration> took(double sample_time_s) const {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (last_time_s_ != sample_time_s) return std::nullopt;
-    return last_took_;
-  }
-
- private:
-  std::unique_ptr<vp::PoseEstimator> inner_;
-  mutable std::mutex mutex_;
-  double last_time_s_ = std::nan("");
-  Clock::duration last_took_{};
-};
-
 double to_us(Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); }
 
 struct Summary {
@@ -326,7 +293,6 @@ Summary summarise(std::vector<double> v) {
 struct TransportResult {
   Transport transport;
   std::vector<double> ours_us, pingpong_us;
-  std::vector<double> estimator_us;                  // inside ours, per measured sample
   std::vector<double> ours_fit_us, ours_no_fit_us;   // ours split: samples that ran a window fit or not
   std::uint64_t ours_lost = 0, pingpong_lost = 0;
   vp::ServiceStats service;
@@ -336,7 +302,7 @@ struct TransportResult {
 // The rig: ego 1 at the origin facing east, turning +-12 deg at 12 deg/s about its front mount
 // (reversing every 2 s, on beacon instants, so that the beacons' linear interpolation is exact);
 // neighbour 2 still, facing it 8 m from the ego's mount.
-test::Scenario latency_rig(double duration_s) {
+test::Scenario rotation_rig(double duration_s) {
   test::Scenario s;
   test::RotatingVehicle ego, neighbour;
   ego.config = test::front_sensor_vehicle(kEgo);
@@ -354,6 +320,50 @@ test::Scenario latency_rig(double duration_s) {
   return s;
 }
 
+// What the vehicle sends: every beacon of both vehicles, the ego's photodiode samples.
+struct Rig {
+  VehicleConfig ego;
+  std::vector<vp::BeaconData> beacons;
+  std::vector<vp::PhotodiodeData> samples;
+};
+Rig make_rig(std::size_t samples_needed) {
+  const test::Scenario scenario = rotation_rig((static_cast<double>(samples_needed) + 10.0) * kSamplePeriodS);
+  Rig rig{scenario.vehicles[0].config, scenario.beacons(), {}};
+  for (const auto& s : scenario.samples())
+    if (s.rx_station_id == kEgo) rig.samples.push_back(s);
+  if (rig.samples.size() < samples_needed)
+    throw std::logic_error("the rig yields " + std::to_string(rig.samples.size()) + " samples, fewer than " +
+                           std::to_string(samples_needed));
+  return rig;
+}
+
+// The estimators' own time per sample, without DDS: the rig's input in the benchmark's order
+// through a frame matcher and the service's default estimators (two-sample, then window), each
+// add() timed. Not timed inside the service: that needs make_estimator, and a service with its
+// own estimator leaves its misbehaviour detector without the window fits, no longer the default.
+std::vector<double> estimator_times_us(const Rig& rig, const Options& o) {
+  vp::FrameMatcher matcher(rig.ego, {}, [](const std::string&) {});
+  std::vector<std::unique_ptr<vp::PoseEstimator>> list;
+  list.push_back(std::make_unique<vp::TwoSampleEstimator>());
+  list.push_back(std::make_unique<vp::WindowPoseEstimator>(rig.ego));
+  vp::CompositeEstimator estimator(std::move(list));
+  std::vector<double> out;
+  std::size_t b = 0;
+  const std::size_t n = static_cast<std::size_t>(o.warmup + o.samples);
+  for (std::size_t k = 0; k < n; ++k) {
+    const vp::PhotodiodeData& s = rig.samples[k];
+    for (; b < rig.beacons.size() && rig.beacons[b].time_s <= s.time_s + kBeaconLeadS + 1e-9; ++b)
+      for (const auto& m : matcher.add_beacon(rig.beacons[b])) estimator.add(m);
+    for (const auto& m : matcher.add_sample(s)) {
+      const auto start = Clock::now();
+      estimator.add(m);
+      const auto took = Clock::now() - start;
+      if (k >= static_cast<std::size_t>(o.warmup)) out.push_back(to_us(took));
+    }
+  }
+  return out;
+}
+
 template <class F>
 bool wait_until(F done, Clock::duration timeout) {
   const auto end = Clock::now() + timeout;
@@ -366,31 +376,17 @@ bool wait_until(F done, Clock::duration timeout) {
 
 // ---------------------------------------------------------------------------------------------
 
-TransportResult run_transport(Transport transport, const Options& o) {
+TransportResult run_transport(Transport transport, const Rig& rig, const Options& o) {
   TransportResult result;
   result.transport = transport;
-  const int per_path = o.warmup + o.samples;
-  const test::Scenario rig = latency_rig((per_path + 10) * kSamplePeriodS);
-  const std::vector<vp::BeaconData> beacons = rig.beacons();
-  std::vector<vp::PhotodiodeData> samples;
-  for (const auto& s : rig.samples())
-    if (s.rx_station_id == kEgo) samples.push_back(s);
-  if (samples.size() < static_cast<std::size_t>(per_path))
-    throw std::logic_error("the rig yields " + std::to_string(samples.size()) + " samples, fewer than " +
-                           std::to_string(per_path));
+  const std::vector<vp::BeaconData>& beacons = rig.beacons;
+  const std::vector<vp::PhotodiodeData>& samples = rig.samples;
 
   TransportParticipant vehicle(o.domain, transport, "v2vlp_bench_vehicle");
   TransportParticipant localizer(o.domain, transport, "v2vlp_bench_localizer");
 
-  // The localizer: the service with its default estimators, timed.
-  TimedEstimator* timed = nullptr;
-  vp::LocalizationServiceOptions service_options;
-  service_options.make_estimator = [&] {
-    auto e = std::make_unique<TimedEstimator>(rig.vehicles[0].config);
-    timed = e.get();
-    return e;
-  };
-  vp::LocalizationService service(localizer.get(), rig.vehicles[0].config, service_options);
+  // The localizer: the service as an application attaches it, with its default options.
+  vp::LocalizationService service(localizer.get(), rig.ego, {});
   SampleLink echo(localizer.get(), "v2vlp_bench/pong", vp::profile::relative_pose_writer, "v2vlp_bench/ping",
                   vp::profile::photodiode_reader,
                   [](SampleLink& self, const msg::PhotodiodeSample& s) { self.write(s); });
@@ -451,11 +447,10 @@ TransportResult run_transport(Transport transport, const Options& o) {
       } else {
         const double us = to_us(*arrived - sent);
         result.ours_us.push_back(us);
-        // The service took the sample under its lock and wrote the pose after the estimators:
-        // by now both the estimator's time and its update count are final for this sample.
+        // The service wrote the pose after all its estimators ran on the sample: by now the
+        // window's update count is final for it.
         const bool fitted = service.stats().estimator.updates > updates_before;
         (fitted ? result.ours_fit_us : result.ours_no_fit_us).push_back(us);
-        if (const auto took = timed->took(s.time_s)) result.estimator_us.push_back(to_us(*took));
       }
     }
     if (k_ours < samples.size()) send_beacons_until(samples[k_ours].time_s + kBeaconLeadS);
@@ -507,7 +502,8 @@ void print_row(std::ostream& out, const std::string& transport, const std::strin
       << '\n';
 }
 
-void report(const std::vector<TransportResult>& results, const Options& o, std::ostream& out) {
+void report(const std::vector<TransportResult>& results, const Summary& estimators, const Options& o,
+            std::ostream& out) {
   out << "v2vlp latency: photodiode sample published -> RelativePose received, against a ping-pong of the\n"
          "same sample; "
       << o.samples << " samples per path after " << o.warmup << " warm-up, one per " << o.period_us
@@ -523,7 +519,6 @@ void report(const std::vector<TransportResult>& results, const Options& o, std::
     out << std::left << std::setw(5) << t << std::setw(44) << "ratio ours / ping-pong" << std::right << std::setw(7) << ""
         << std::fixed << std::setprecision(2) << std::setw(10) << ours.p50 / pp.p50 << std::setw(10) << ours.p99 / pp.p99
         << '\n';
-    print_row(out, t, "  of ours: estimators' add() (inside)", summarise(r.estimator_us));
     print_row(out, t, "  ours, samples without a window fit", summarise(r.ours_no_fit_us));
     print_row(out, t, "  ours, samples with a window fit", summarise(r.ours_fit_us));
     const auto& st = r.service;
@@ -532,15 +527,19 @@ void report(const std::vector<TransportResult>& results, const Options& o, std::
         << st.input.rejected_total() << " inputs rejected\n"
         << "      window fits: " << st.estimator.fits << " (poor fit " << st.estimator.poor_fit << ", uncertain "
         << st.estimator.uncertain << ", not converged " << st.estimator.not_converged << ", degenerate "
-        << st.estimator.degenerate << ", too few readings " << st.estimator.too_few_readings << ")\n";
+        << st.estimator.degenerate << ", too few readings " << st.estimator.too_few_readings << ")\n"
+        << "      misbehaviour: " << st.misbehaviour.flagged << " flagged, " << st.misbehaviour.poses_withheld
+        << " poses and " << st.misbehaviour.samples_withheld << " samples withheld\n";
     if (st.input.samples_received != r.samples_sent || st.input.beacons_received != r.beacons_sent)
       out << "      WARNING: the service received " << st.input.samples_received << " samples and "
           << st.input.beacons_received << " beacons, " << r.samples_sent << " and " << r.beacons_sent
           << " were sent: another participant on domain " << o.domain << "? (--domain)\n";
   }
+  print_row(out, "", "estimators' add() alone, same rig, no DDS", estimators);
 }
 
-void write_json(const std::vector<TransportResult>& results, const Options& o, const std::string& file) {
+void write_json(const std::vector<TransportResult>& results, const Summary& estimators, const Options& o,
+                const std::string& file) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file);
   auto summary = [&](const Summary& s) {
@@ -551,13 +550,14 @@ void write_json(const std::vector<TransportResult>& results, const Options& o, c
   };
   out << "{\"samples\":" << o.samples << ",\"warmup\":" << o.warmup << ",\"period_us\":" << o.period_us
       << ",\"intraprocess\":" << (o.intraprocess ? "true" : "false") << ",\"cores\":" << std::thread::hardware_concurrency()
-      << ",\"cpu\":\"" << cpu_model() << "\",\"transports\":[";
+      << ",\"cpu\":\"" << cpu_model() << "\",\"estimators_without_dds\":" << summary(estimators)
+      << ",\"transports\":[";
   for (std::size_t i = 0; i < results.size(); ++i) {
     const auto& r = results[i];
     const Summary ours = summarise(r.ours_us), pp = summarise(r.pingpong_us);
     out << (i ? "," : "") << "{\"transport\":\"" << to_string(r.transport) << "\",\"ours\":" << summary(ours)
         << ",\"pingpong\":" << summary(pp) << ",\"ratio_p50\":" << ours.p50 / pp.p50 << ",\"ratio_p99\":" << ours.p99 / pp.p99
-        << ",\"estimator\":" << summary(summarise(r.estimator_us)) << ",\"ours_no_window_fit\":"
+        << ",\"ours_no_window_fit\":"
         << summary(summarise(r.ours_no_fit_us)) << ",\"ours_window_fit\":" << summary(summarise(r.ours_fit_us))
         << ",\"ours_lost\":" << r.ours_lost << ",\"pingpong_lost\":" << r.pingpong_lost << "}";
   }
@@ -615,13 +615,15 @@ int main(int argc, char** argv) {
   try {
     vp::load_profiles(o.profiles);
     set_intraprocess_delivery(o.intraprocess);
+    const Rig rig = make_rig(static_cast<std::size_t>(o.warmup + o.samples));
+    const Summary estimators = summarise(estimator_times_us(rig, o));
     std::vector<TransportResult> results;
     for (Transport t : transports) {
       std::cerr << "v2vlp_bench_latency: " << to_string(t) << "...\n";
-      results.push_back(run_transport(t, o));
+      results.push_back(run_transport(t, rig, o));
     }
-    report(results, o, std::cout);
-    if (o.json) write_json(results, o, *o.json);
+    report(results, estimators, o, std::cout);
+    if (o.json) write_json(results, estimators, o, *o.json);
   } catch (const std::exception& e) {
     std::cerr << "v2vlp_bench_latency: " << e.what() << '\n';
     return 1;
