@@ -17,11 +17,11 @@
 // unkeyed topic; every v2vlp topic, and so the ping-pong, is keyed.
 //
 // Pace: one sample per --period-us, and never before the previous one's response arrived (or
-// timed out), so the writers never queue. The two paths alternate in blocks (--block), so that a
-// change of load on the machine meets both; not sample by sample, which ran each ping right after
-// the service's work and made the baseline slower than alone (ours/ping-pong below one). The
-// first --warmup samples of each path are left out (the window estimator needs a full window;
-// Fast DDS its first allocations).
+// timed out), so the writers never queue. The two paths alternate in blocks of --block samples
+// (50 ms by default), so that a change of load on the machine meets both; not sample by sample,
+// which ran each ping right after the service's work and made the baseline slower than alone
+// (ours/ping-pong below one). The first --warmup samples of each path are left out (the window
+// estimator needs a full window; Fast DDS its first allocations).
 //
 // The rig (rotation_scenario.hpp): the ego vehicle turns back and forth about its front mount,
 // where its one LED and one photodiode sit, facing a still neighbour 8 m away. Every sample then
@@ -86,7 +86,7 @@ struct Options {
   int samples = 10000;
   int warmup = 500;
   int period_us = 1000;
-  int block = 500;
+  int block = 50;
   int domain = 0;
   std::string transports = "shm,udp";
   std::optional<std::string> profiles;
