@@ -1,7 +1,10 @@
 #include "v2vlp/participants/estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "v2vlp/localization/angles.hpp"
 
@@ -48,22 +51,175 @@ TwoSampleEstimator::TwoSampleEstimator(TwoSampleEstimatorOptions options) : opti
   positive(options_.max_pair_dt_s, "max_pair_dt_s");
   positive(options_.max_relative_motion_m, "max_relative_motion_m");
   positive(options_.min_rotation_rad, "min_rotation_rad");
+  positive(options_.min_range_change_m, "min_range_change_m");
+  positive(options_.max_range_change_rotation_rad, "max_range_change_rotation_rad");
+  positive(options_.max_range_change_bearing_rad, "max_range_change_bearing_rad");
+  positive(options_.range_change_period_s, "range_change_period_s");
   // The solver validates its own options; build one to fail here rather than on the first pair.
   (void)TwoSampleSolver(Channel::from_constants(1.0, 1.0, 0.0, 1.0), options_.solver);
+}
+
+namespace {
+// The LED -> photodiode vector of a sample from both vehicles' odometry and headings (world axes,
+// origin-free only as a difference between two samples of the same segments).
+Eigen::Vector2d link_vector(const MatchedSample& s) {
+  const Pose2 tx{s.tx_odometry, s.tx_yaw}, rx{s.rx_odometry, s.rx_yaw};
+  return tx.to_world(s.emitter.mount) - rx.to_world(s.detector.mount);
+}
+
+double led_yaw(const MatchedSample& s) { return s.tx_yaw + s.emitter.boresight_rad; }
+double pd_yaw(const MatchedSample& s) { return s.rx_yaw + s.detector.boresight_rad; }
+
+// The range change's fixed point: the closed form needs eps = d2 - d1, which the odometry gives
+// only with the bearing, eps = |p2| - |p2 - delta|. Exact for radial motion at the first step;
+// otherwise the iterates settle within a few steps (eps is the projection of delta on the
+// bearing, which moves little with the range).
+// 1 nm of range change: rounding, far below the model's error. The bisection halves a bracket of
+// at most |delta| (a few metres) 40 times: below 1e-11 m.
+constexpr int kRangeChangeIterations = 30;
+constexpr double kRangeChangeConvergenceM = 1e-9;
+constexpr int kRangeChangeBisections = 40;
+// 0.97^30 = 0.4: first guesses down to |delta| cos(66 deg), far beyond max_range_change_bearing_rad
+// between the two samples' bearings at any range where 0.5 m of motion is informative.
+constexpr int kRangeChangeShrinks = 30;
+constexpr double kRangeChangeShrink = 0.97;
+// Two candidates closer than this are one (the iteration from both mirrors can meet).
+constexpr double kSameCandidateM = 1e-6;
+}  // namespace
+
+std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const MatchedSample& s2, Link& link,
+                                                                          bool& paired) {
+  paired = false;
+  if (!options_.range_change || s2.tx_segment == 0 || s2.rx_segment == 0) return std::nullopt;
+  if (s2.time_s - link.last_range_change_s < options_.range_change_period_s) return std::nullopt;
+  const Eigen::Vector2d v2 = link_vector(s2);
+  const MatchedSample* partner = nullptr;
+  Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // v2 - v1
+  for (const auto& s1 : link.history) {
+    if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
+    const double rotation = std::max(std::abs(angle_diff(led_yaw(s1), led_yaw(s2))),
+                                     std::abs(angle_diff(pd_yaw(s1), pd_yaw(s2))));
+    if (rotation > options_.max_range_change_rotation_rad) continue;
+    const Eigen::Vector2d d = v2 - link_vector(s1);
+    if (d.norm() < options_.min_range_change_m || d.norm() <= delta.norm()) continue;
+    partner = &s1;
+    delta = d;
+  }
+  if (!partner) return std::nullopt;
+  paired = true;  // from here every outcome is counted here
+  link.last_range_change_s = s2.time_s;
+
+  TwoSampleMeasurement m;
+  m.led_yaw1 = led_yaw(*partner);
+  m.pd_yaw1 = pd_yaw(*partner);
+  m.rss1_w = partner->rss_w;
+  m.led_yaw2 = led_yaw(s2);
+  m.pd_yaw2 = pd_yaw(s2);
+  m.rss2_w = s2.rss_w;
+  // First as if the motion were radial (receding when the light grew fainter): |eps| = |delta|.
+  // A motion at an angle beta to the bearing changes the range by only |delta| cos(beta), and a
+  // range change too large for the readings has no solution: then smaller ones are tried.
+  const TwoSampleSolver solver(Channel(s2.emitter.emitter, s2.detector.detector), options_.solver);
+  double eps = s2.rss_w < partner->rss_w ? delta.norm() : -delta.norm();
+  TwoSampleSolution first;
+  for (int i = 0; i < kRangeChangeShrinks; ++i, eps *= kRangeChangeShrink) {
+    m.range_change_m = eps;
+    first = solver.solve_range_change(m);
+    if (first.status != SolveStatus::no_solution) break;
+  }
+  if (first.status != SolveStatus::ok) {
+    ++(first.status == SolveStatus::degenerate ? stats_.degenerate
+       : first.status == SolveStatus::invalid  ? stats_.invalid
+                                                : stats_.no_solution);
+    return std::nullopt;
+  }
+  // The full model's mismatch of a candidate (log RSS, both samples, at its own two bearings):
+  // zero for the truth without noise; the mirror of a radial motion has its bearing change.
+  auto mismatch = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d p1 = p - delta;
+    const auto r1 = solver.channel().received_power(p1.norm(), link_angles(std::atan2(p1.y(), p1.x()), m.led_yaw1, m.pd_yaw1));
+    const auto r2 = solver.channel().received_power(p.norm(), link_angles(std::atan2(p.y(), p.x()), m.led_yaw2, m.pd_yaw2));
+    if (!r1 || !r2 || !(*r1 > 0.0) || !(*r2 > 0.0)) return std::numeric_limits<double>::infinity();
+    return std::abs(std::log(*r1 / m.rss1_w)) + std::abs(std::log(*r2 / m.rss2_w));
+  };
+  std::vector<std::pair<double, Eigen::Vector2d>> kept;  // (mismatch, position), best first
+  bool any_unconverged = false;
+  const auto nearest = [](const TwoSampleSolution& sol, const Eigen::Vector2d& p) {
+    const Eigen::Vector2d* best = nullptr;
+    for (const auto& q : sol.candidates)
+      if (!best || (q.position - p).norm() < (*best - p).norm()) best = &q.position;
+    return *best;
+  };
+  for (const TwoSampleCandidate& c : first.candidates) {
+    Eigen::Vector2d p = c.position;
+    double eps_ok = eps;
+    bool converged = false;
+    for (int i = 0; i < kRangeChangeIterations && !converged; ++i) {
+      const double next = p.norm() - (p - delta).norm();
+      if (std::abs(next - eps_ok) <= kRangeChangeConvergenceM) {
+        converged = true;
+        break;
+      }
+      m.range_change_m = next;
+      const TwoSampleSolution sol = solver.solve_range_change(m);
+      if (sol.status == SolveStatus::ok) {
+        p = nearest(sol, p);
+        eps_ok = next;
+        continue;
+      }
+      if (sol.status != SolveStatus::no_solution) break;
+      // Past the largest range change the readings allow (the mirror pair merged on the axis of
+      // the gain): the fixed point lies on that edge. Bisect to it.
+      double eps_fail = next;
+      for (int b = 0; b < kRangeChangeBisections && std::abs(eps_fail - eps_ok) > kRangeChangeConvergenceM; ++b) {
+        m.range_change_m = 0.5 * (eps_ok + eps_fail);
+        const TwoSampleSolution mid = solver.solve_range_change(m);
+        if (mid.status == SolveStatus::ok) {
+          p = nearest(mid, p);
+          eps_ok = *m.range_change_m;
+        } else {
+          eps_fail = *m.range_change_m;
+        }
+      }
+      converged = std::abs(eps_fail - eps_ok) <= kRangeChangeConvergenceM;
+    }
+    if (!converged) {
+      any_unconverged = true;
+      continue;
+    }
+    // The closed form's model: the vector kept its direction (and the boresights theirs).
+    const Eigen::Vector2d p1 = p - delta;
+    if (std::abs(std::atan2(p1.x() * p.y() - p1.y() * p.x(), p1.dot(p))) > options_.max_range_change_bearing_rad)
+      continue;
+    bool seen = false;
+    for (const auto& k : kept) seen = seen || (k.second - p).norm() < kSameCandidateM;
+    const double miss = mismatch(p);
+    if (!seen && std::isfinite(miss)) kept.emplace_back(miss, p);
+  }
+  if (kept.empty()) {
+    ++(any_unconverged ? stats_.not_converged : stats_.no_solution);
+    return std::nullopt;
+  }
+  std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  RelativePoseEstimate e = centre_to_centre(kept.front().second, s2.emitter, s2.tx_yaw, s2.detector, s2.rx_yaw);
+  e.time_s = s2.time_s;
+  e.ego_station_id = s2.rx_station_id;
+  e.neighbour_station_id = s2.tx_station_id;
+  e.method = to_string(TwoSampleMethod::range_change);
+  e.candidates = static_cast<int>(kept.size());
+  e.status = kept.size() == 1 ? "ok" : "ambiguous";
+  return e;
 }
 
 std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s2) {
   ++stats_.samples;
   std::vector<RelativePoseEstimate> out;
-  auto& history = links_[std::make_tuple(s2.detector_id, s2.tx_station_id, s2.led_id)];
+  Link& link = links_[std::make_tuple(s2.detector_id, s2.tx_station_id, s2.led_id)];
+  auto& history = link.history;
   while (!history.empty() && history.front().time_s < s2.time_s - options_.max_pair_dt_s) history.pop_front();
 
-  const double led_yaw2 = s2.tx_yaw + s2.emitter.boresight_rad;
-  const double pd_yaw2 = s2.rx_yaw + s2.detector.boresight_rad;
-  auto link_vector = [](const MatchedSample& s) {
-    const Pose2 tx{s.tx_odometry, s.tx_yaw}, rx{s.rx_odometry, s.rx_yaw};
-    return Eigen::Vector2d(tx.to_world(s.emitter.mount) - rx.to_world(s.detector.mount));
-  };
+  const double led_yaw2 = led_yaw(s2);
+  const double pd_yaw2 = pd_yaw(s2);
   const MatchedSample* best = nullptr;
   double best_rotation = 0.0;
   bool any_moved = false;
@@ -71,8 +227,8 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
     const Eigen::Vector2d v2 = link_vector(s2);
     for (const auto& s1 : history) {
       if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
-      const double rotation = std::max(std::abs(angle_diff(s1.tx_yaw + s1.emitter.boresight_rad, led_yaw2)),
-                                       std::abs(angle_diff(s1.rx_yaw + s1.detector.boresight_rad, pd_yaw2)));
+      const double rotation = std::max(std::abs(angle_diff(led_yaw(s1), led_yaw2)),
+                                       std::abs(angle_diff(pd_yaw(s1), pd_yaw2)));
       if (rotation < options_.min_rotation_rad || rotation <= best_rotation) continue;
       if ((link_vector(s1) - v2).norm() > options_.max_relative_motion_m) {
         any_moved = true;
@@ -83,12 +239,18 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
     }
   }
   if (!best) {
-    ++(any_moved ? stats_.moved : stats_.unpaired);
+    bool paired = false;
+    if (auto e = range_change_pose(s2, link, paired)) {
+      ++stats_.solved;
+      out.push_back(std::move(*e));
+    } else if (!paired) {
+      ++(any_moved ? stats_.moved : stats_.unpaired);
+    }
   } else {
     const MatchedSample& s1 = *best;
     TwoSampleMeasurement m;
-    m.led_yaw1 = s1.tx_yaw + s1.emitter.boresight_rad;
-    m.pd_yaw1 = s1.rx_yaw + s1.detector.boresight_rad;
+    m.led_yaw1 = led_yaw(s1);
+    m.pd_yaw1 = pd_yaw(s1);
     m.rss1_w = s1.rss_w;
     m.led_yaw2 = led_yaw2;
     m.pd_yaw2 = pd_yaw2;

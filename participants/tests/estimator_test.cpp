@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <iostream>
 #include <map>
 #include <random>
 
+#include "drive.hpp"
 #include "rotation_scenario.hpp"
 #include "v2vlp/localization/angles.hpp"
 
@@ -154,14 +159,130 @@ TEST(TwoSampleEstimator, MakesNoPairWithoutRotation) {
   EXPECT_EQ(r.stats.at(1).solved, 0u);
 }
 
+// A neighbour that drives straight along the ray from the ego's photodiode, at 5..25 deg off its
+// boresight, its rear light on its axis (so facing the photodiode): the LED -> photodiode vector
+// changes along itself, which is the range-change closed form's model exactly. The ego stands
+// (waiting at a junction); the neighbour drives away or reverses towards it.
+std::pair<test::Vehicle, test::Vehicle> radial_pair(v2vlp::Rng& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  test::Vehicle ego, other;
+  ego.config = v2vlp::testing::car_with_front_receiver(1, false);
+  other.config = v2vlp::testing::car_with_tail_lights(2, /*brake_light=*/true);
+  other.config.emitters.erase(other.config.emitters.begin(), other.config.emitters.begin() + 2);
+  other.config.emitters.front().mount = {-2.25, 0.0};
+  // Headings anywhere, a quarter of the draws within 1 deg of north (the 359 -> 1 wrap).
+  const double heading_deg = u(rng) < 0.25 ? wrap_360(-1.0 + 2.0 * u(rng)) : 360.0 * u(rng);
+  ego.motion.yaw0 = heading_deg_to_yaw(heading_deg);
+  const double off_axis = deg_to_rad(5.0 + 20.0 * u(rng)) * (u(rng) < 0.5 ? -1.0 : 1.0);
+  const double ray = wrap_pi(ego.motion.yaw0 + off_axis);
+  const Eigen::Vector2d pd = Pose2{Eigen::Vector2d::Zero(), ego.motion.yaw0}.to_world(Eigen::Vector2d(2.25, 0.0));
+  const Eigen::Vector2d dir(std::cos(ray), std::sin(ray));
+  const double light_range = 6.0 + 6.0 * u(rng);  // photodiode to LED at t = 0
+  other.motion.yaw0 = ray;
+  other.motion.p0 = pd + (light_range + 2.25) * dir;  // the LED sits 2.25 m behind the centre
+  other.motion.speed = (u(rng) < 0.5 ? -1.0 : 1.0) * (1.0 + 1.5 * u(rng));  // 2.5 s: at most 6.25 m nearer
+  return {ego, other};
+}
+
+// Noiseless, exactly radial: the fixed point's first step is exact, so the closed form's 1e-9 m.
+TEST(TwoSampleEstimator, RangeChangePairsRecoverARadialApproachOrRetreatWithoutAnyTurn) {
+  v2vlp::Rng rng(77);
+  int poses = 0, ambiguous = 0;
+  for (int draw = 0; draw < 300; ++draw) {
+    const auto [ego, other] = radial_pair(rng);
+    TwoSampleEstimator estimator;
+    const test::Stream r = test::run(ego, {other}, 2.5, estimator);
+    int here = 0;
+    for (const auto& p : r.poses) {
+      ASSERT_EQ(p.method, "range_change");
+      // The mirror bearing may pass too ("ambiguous"), but the model ranks the truth first.
+      if (p.status != "ok") ++ambiguous;
+      const auto truth = test::truth(ego, other, p.time_s);
+      ASSERT_NEAR((p.position_body - truth.position).norm(), 0.0, kPoseTolerance)
+          << "draw " << draw << " t=" << p.time_s;
+      ++here;
+    }
+    // 0.5 m of range change takes at most 0.5 s at >= 1 m/s; then one pose per 0.1 s per link.
+    EXPECT_GE(here, 15) << "draw " << draw;
+    poses += here;
+  }
+  EXPECT_GT(poses, 300 * 15);
+  std::cout << poses << " poses, " << ambiguous << " ambiguous\n";
+}
+
+TEST(TwoSampleEstimator, RangeChangePairsAreOffOrWaitForEnoughRangeChange) {
+  v2vlp::Rng rng(78);
+  auto [ego, other] = radial_pair(rng);
+  TwoSampleEstimatorOptions off;
+  off.range_change = false;
+  TwoSampleEstimator none(off);
+  EXPECT_TRUE(test::run(ego, {other}, 2.5, none).poses.empty());
+  // 0.45 m/s: two samples at most max_pair_dt_s (1 s) apart are at most 0.45 m apart in range,
+  // below min_range_change_m (0.5 m).
+  other.motion.speed = 0.45;
+  TwoSampleEstimator slow;
+  const test::Stream r = test::run(ego, {other}, 2.5, slow);
+  EXPECT_TRUE(r.poses.empty());
+  EXPECT_GT(r.stats.unpaired, 0u);
+}
+
+constexpr double kFollowingMedianRelativeError = 0.06;
+constexpr double kFollowingWorstRelativeError = 0.5;
+
+// A following car with two tail lights beside the axis: the vector from each light turns as the
+// gap changes, which the closed form does not model; max_range_change_bearing_rad bounds it.
+TEST(TwoSampleEstimator, RangeChangePairsInStraightFollowingStayWithinTheClosedFormsModelError) {
+  v2vlp::Rng rng(79);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> relative_errors;
+  for (int draw = 0; draw < 300; ++draw) {
+    test::Vehicle ego, leader;
+    ego.config = v2vlp::testing::car_with_front_receiver(1, false);
+    leader.config = v2vlp::testing::car_with_tail_lights(2);
+    ego.motion.yaw0 = -kPi + 2.0 * kPi * u(rng);
+    ego.motion.speed = 5.0 + 10.0 * u(rng);
+    const Pose2 start{Eigen::Vector2d::Zero(), ego.motion.yaw0};
+    leader.motion.p0 = start.to_world(Eigen::Vector2d(12.0 + 8.0 * u(rng), -1.0 + 2.0 * u(rng)));
+    leader.motion.yaw0 = ego.motion.yaw0;
+    leader.motion.speed = ego.motion.speed + (u(rng) < 0.5 ? -1.0 : 1.0) * (1.0 + 2.0 * u(rng));
+    TwoSampleEstimator estimator;
+    const test::Stream st = test::run(ego, {leader}, 2.5, estimator);
+    for (const auto& p : st.poses) {
+      const auto truth = test::truth(ego, leader, p.time_s);
+      relative_errors.push_back((p.position_body - truth.position).norm() / truth.position.norm());
+    }
+  }
+  ASSERT_GT(relative_errors.size(), 5000u);
+  std::sort(relative_errors.begin(), relative_errors.end());
+  const double median = relative_errors[relative_errors.size() / 2];
+  const double worst = relative_errors.back();
+  std::cout << relative_errors.size() << " poses, error / range: median " << median << ", max " << worst << "\n";
+  // Not properties of the truth but the closed form's own error on this geometry (measured: a
+  // median of 4.6 % and at most 42 % of the range over 12,949 poses), with a margin: near the
+  // photodiode's axis the gain is flat, so its unmodelled change moves the bearing most. The
+  // window estimator, which models it, is what the evaluation compares this with.
+  EXPECT_LT(median, kFollowingMedianRelativeError);
+  EXPECT_LT(worst, kFollowingWorstRelativeError);
+}
+
 TEST(TwoSampleEstimator, InvalidOptionsThrowNamingTheField) {
-  TwoSampleEstimatorOptions o;
-  o.min_rotation_rad = -1.0;
-  try {
-    TwoSampleEstimator e(o);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("min_rotation_rad"), std::string::npos);
+  const std::vector<std::pair<const char*, std::function<void(TwoSampleEstimatorOptions&)>>> cases = {
+      {"min_rotation_rad", [](auto& o) { o.min_rotation_rad = -1.0; }},
+      {"max_pair_dt_s", [](auto& o) { o.max_pair_dt_s = 0.0; }},
+      {"min_range_change_m", [](auto& o) { o.min_range_change_m = std::nan(""); }},
+      {"max_range_change_rotation_rad", [](auto& o) { o.max_range_change_rotation_rad = -0.1; }},
+      {"max_range_change_bearing_rad", [](auto& o) { o.max_range_change_bearing_rad = 0.0; }},
+      {"range_change_period_s", [](auto& o) { o.range_change_period_s = INFINITY; }},
+  };
+  for (const auto& [field, spoil] : cases) {
+    TwoSampleEstimatorOptions o;
+    spoil(o);
+    try {
+      TwoSampleEstimator e(o);
+      ADD_FAILURE() << field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
   }
 }
 

@@ -49,7 +49,7 @@ struct EstimatorStats {
   std::uint64_t updates = 0;  // neighbour-updates: one neighbour's estimate renewed (its window and snapshot)
   std::uint64_t fits = 0;
   std::uint64_t ambiguous = 0;         // published with status "ambiguous"
-  std::uint64_t not_converged = 0;
+  std::uint64_t not_converged = 0;      // also a range-change pair whose fixed point did not settle
   std::uint64_t no_observations = 0;   // no usable reading in the window
   std::uint64_t too_few_readings = 0;  // window below min_window_readings: not fitted
   std::uint64_t poor_fit = 0;          // chi-square per degree of freedom above the limit
@@ -79,6 +79,23 @@ struct TwoSampleEstimatorOptions {
   // A pair is informative when an LED or photodiode boresight turned at least this much. The
   // closed forms lose accuracy as 1/rotation; 3 deg keeps that loss below ~20x the compass noise.
   double min_rotation_rad = 0.05235987755982988;  // 3 deg
+  // Range-change pairs (seed 000's fourth method), for links on which nothing turned: two samples
+  // whose boresights turned at most max_range_change_rotation_rad, while both vehicles' odometry
+  // moved the LED -> photodiode vector by at least min_range_change_m. The closed form assumes
+  // the vector changed along itself (radial motion) with the orientations fixed; a pair whose
+  // solution turns the vector by more than max_range_change_bearing_rad is refused.
+  bool range_change = true;
+  // 0.5 m: the closed form's range error is about (unmodelled gain change) / (2 eps / d), so an
+  // eps of 5 % of the range keeps a 0.3 % gain change (1 deg of turn at 10 deg off-axis) to 3 %.
+  double min_range_change_m = 0.5;
+  // 1 deg: the turn the closed form ignores (it takes sample 2's yaws for both samples); twice
+  // the compass noise of one beacon, so that straight driving with a real compass still pairs.
+  double max_range_change_rotation_rad = 0.017453292519943295;
+  // 2 deg: the bearing change of a non-radial motion changes the angular gain like a turn does.
+  double max_range_change_bearing_rad = 0.03490658503988659;
+  // At most one range-change pose per link in this period (a pair per sample would publish
+  // 100 Hz of near-identical poses per LED): the window estimator's 10 Hz.
+  double range_change_period_s = 0.1;
   // Solver options. The rotation threshold is lowered from the library's default: here one side
   // always turned by >= min_rotation_rad, and the other side's small turn (a compass jitter, the
   // end of a turn) is part of the model the both-rotation solver fits exactly, whereas the
@@ -95,7 +112,8 @@ struct TwoSampleEstimatorOptions {
 // For each new matched sample, pairs it with the earlier sample of the same (LED, photodiode) link
 // that has the largest boresight rotation among those within max_pair_dt_s whose relative position
 // is unchanged, solves with the localization library's two-sample solvers (method from the data),
-// and converts the preferred candidate to a centre-to-centre pose.
+// and converts the preferred candidate to a centre-to-centre pose. Without such a partner, a link
+// on which nothing turned but the range changed gives a range-change pair (options above).
 class TwoSampleEstimator final : public PoseEstimator {
  public:
   // Throws std::invalid_argument on invalid options.
@@ -106,7 +124,14 @@ class TwoSampleEstimator final : public PoseEstimator {
  private:
   TwoSampleEstimatorOptions options_;
   EstimatorStats stats_;
-  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, std::deque<MatchedSample>> links_;  // (detector, tx, led)
+  struct Link {
+    std::deque<MatchedSample> history;
+    double last_range_change_s = -1e300;
+  };
+  // A range-change pose from the best partner in the link's history (the farthest moved), if any;
+  // `paired`: a partner was found, and the outcome counted in stats_.
+  std::optional<RelativePoseEstimate> range_change_pose(const MatchedSample& s2, Link& link, bool& paired);
+  std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, Link> links_;  // (detector, tx, led)
 };
 
 }  // namespace v2vlp::participants
