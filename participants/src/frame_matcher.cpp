@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <iterator>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -96,15 +97,21 @@ RejectLog::RejectLog(LogSink sink, double min_interval_s, Clock clock, std::size
 }
 
 void RejectLog::report(RejectReason reason, std::uint32_t station_id, const std::string& detail) {
+  emit(static_cast<int>(reason), station_id,
+       std::string("v2vlp: rejected (") + to_string(reason) + ", station " + std::to_string(station_id) + "): " + detail);
+}
+
+void RejectLog::note(std::uint32_t station_id, const std::string& line) { emit(-1, station_id, line); }
+
+void RejectLog::emit(int key_kind, std::uint32_t station_id, const std::string& line) {
   if (!sink_) return;
-  const auto key = std::make_pair(static_cast<int>(reason), station_id);
+  const auto key = std::make_pair(key_kind, station_id);
   const double now = clock_();
   auto it = entries_.find(key);
   if (it == entries_.end()) {
     if (entries_.size() >= max_keys_) return;
     entries_.emplace(key, Entry{now, 0});
-    sink_(std::string("v2vlp: rejected (") + to_string(reason) + ", station " + std::to_string(station_id) +
-          "): " + detail);
+    sink_(line);
     return;
   }
   Entry& e = it->second;
@@ -112,8 +119,7 @@ void RejectLog::report(RejectReason reason, std::uint32_t station_id, const std:
     ++e.suppressed;
     return;
   }
-  sink_(std::string("v2vlp: rejected (") + to_string(reason) + ", station " + std::to_string(station_id) +
-        "): " + detail + " [" + std::to_string(e.suppressed) + " more since the last report]");
+  sink_(line + " [" + std::to_string(e.suppressed) + " more since the last report]");
   e.last_logged = now;
   e.suppressed = 0;
 }
@@ -171,12 +177,48 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
            what() + ": heading_deg " + std::to_string(b.heading_deg) + " outside [0, 360) (360.1: unavailable)");
     return out;
   }
-  auto last = last_beacon_time_.find(b.station_id);
-  if (last != last_beacon_time_.end() && b.time_s <= last->second) {
-    reject(b.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, b.station_id,
-           what() + " not after the previous beacon at " + std::to_string(last->second) + " s");
+  const bool ego = b.station_id == ego_.station_id;
+  // A neighbour's beacon outside the ego's history (older, or newer by as much: another clock)
+  // brackets none of the ego's samples.
+  if (!ego && reference_known() && std::abs(b.time_s - reference_time()) > options_.history_s) {
+    reject(RejectReason::stale, b.station_id,
+           what() + ": more than history_s from the ego's clock (" + std::to_string(reference_time()) + " s)");
     return out;
   }
+  auto last = last_beacon_time_.find(b.station_id);
+  if (ego && ego_restart_ && last != last_beacon_time_.end()) {
+    // The ego's previous beacon jumped back by more than history_s: a restarted clock when this
+    // one continues from it, a late straggler when this one continues the old time line.
+    const BeaconData candidate = *ego_restart_;
+    ego_restart_.reset();
+    if (b.time_s > candidate.time_s && last->second - b.time_s > options_.history_s) {
+      restart_station(b.station_id, last->second, candidate.time_s);
+      accept_beacon(candidate, out);
+      accept_beacon(b, out);
+      return out;
+    }
+    reject(RejectReason::stale, b.station_id,
+           "beacon t=" + std::to_string(candidate.time_s) + " s: older than the history, and the next beacon is not");
+  }
+  if (last != last_beacon_time_.end() && b.time_s <= last->second) {
+    if (last->second - b.time_s <= options_.history_s) {
+      reject(b.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, b.station_id,
+             what() + " not after the previous beacon at " + std::to_string(last->second) + " s");
+      return out;
+    }
+    if (ego) {
+      ego_restart_ = b;  // judged with the next beacon
+      return out;
+    }
+    restart_station(b.station_id, last->second, b.time_s);
+  }
+  accept_beacon(b, out);
+  return out;
+}
+
+void FrameMatcher::accept_beacon(const BeaconData& b, std::vector<MatchedSample>& out) {
+  const auto what = [&] { return "beacon t=" + std::to_string(b.time_s) + " s"; };
+  const bool ego = b.station_id == ego_.station_id;
   last_beacon_time_[b.station_id] = b.time_s;
   ++stats_.beacons_accepted;
 
@@ -254,21 +296,75 @@ std::vector<MatchedSample> FrameMatcher::add_beacon(const BeaconData& b) {
   }
   while (st.beacons.size() > 2 && st.beacons[1].time_s < b.time_s - options_.history_s) st.beacons.pop_front();
 
-  if (b.time_s > newest_beacon_time_) {
-    newest_beacon_time_ = b.time_s;
-    forget_old_stations(b.time_s);
+  // The reference advances with the ego's beacons (any station's before the ego's first);
+  // neighbours are judged against it when it does.
+  const double reference = reference_time();
+  newest_beacon_time_ = std::max(newest_beacon_time_, b.time_s);
+  if (ego) {
+    ego_seen_ = true;
+    ego_time_ = b.time_s;  // increasing, or a restart
   }
+  if (reference_time() > reference) forget_old_stations(reference_time());
   drain_pending(out);
+}
+
+void FrameMatcher::forget_old_stations(double reference) {
+  for (auto it = stations_.begin(); it != stations_.end();) {
+    const double newest = it->second.beacons.back().time_s;
+    if (it->first != ego_.station_id && std::abs(newest - reference) > options_.history_s) {
+      ++stats_.neighbours_expired;
+      ended_.push_back({it->first, EndReason::expired});
+      const std::uint32_t id = it->first;
+      ++it;
+      drop_station(id);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void FrameMatcher::restart_station(std::uint32_t id, double last_s, double now_s) {
+  ++stats_.time_resets;
+  log_.note(id, "v2vlp: station " + std::to_string(id) + "'s clock jumped back from " + std::to_string(last_s) +
+                    " s to " + std::to_string(now_s) + " s (more than history_s): its history restarts");
+  stations_.erase(id);
+  last_beacon_time_.erase(id);
+  ended_.push_back({id, EndReason::time_reset});
+  if (id == ego_.station_id) {
+    // Everything is of the old time base: the neighbours' histories (their beacons are judged
+    // against the ego's clock), the links (the samples are stamped by the ego's clock) and the
+    // waiting samples. Their streams end with the ego's (one time reset, the ego's).
+    stations_.clear();
+    last_beacon_time_.clear();
+    last_sample_time_.clear();
+    for (const auto& p : pending_)
+      reject(RejectReason::stale, p.tx_station_id, describe(p) + ": waited across a restart of the ego's clock");
+    pending_.clear();
+    ego_time_ = now_s;
+  }
+  newest_beacon_time_ = now_s;
+  for (const auto& [sid, st] : stations_) newest_beacon_time_ = std::max(newest_beacon_time_, st.beacons.back().time_s);
+}
+
+std::vector<FrameMatcher::StationEnd> FrameMatcher::take_ended() {
+  std::vector<StationEnd> out;
+  out.swap(ended_);
   return out;
 }
 
-void FrameMatcher::forget_old_stations(double newest_time) {
-  for (auto it = stations_.begin(); it != stations_.end();) {
-    if (it->second.beacons.back().time_s < newest_time - options_.history_s)
-      it = stations_.erase(it);
-    else
-      ++it;
-  }
+bool FrameMatcher::forget(std::uint32_t id) {
+  if (id == ego_.station_id) return false;  // the ego's beacons are the reference clock
+  return drop_station(id);
+}
+
+bool FrameMatcher::drop_station(std::uint32_t id) {
+  // Everything kept per neighbour goes (bounded memory for neighbours that left). Its waiting
+  // samples are rejected (unknown_neighbour) at the next drain; a late sample of it finds no
+  // beacons (unknown_neighbour), one of a neighbour that came back is older than its history.
+  last_beacon_time_.erase(id);
+  for (auto it = last_sample_time_.begin(); it != last_sample_time_.end();)
+    it = std::get<1>(it->first) == id ? last_sample_time_.erase(it) : std::next(it);
+  return stations_.erase(id) > 0;
 }
 
 std::vector<MatchedSample> FrameMatcher::add_sample(const PhotodiodeData& s) {
@@ -294,7 +390,11 @@ std::vector<MatchedSample> FrameMatcher::add_sample(const PhotodiodeData& s) {
   const auto link = std::make_tuple(s.detector_id, s.tx_station_id, s.led_id);
   auto last = last_sample_time_.find(link);
   if (last != last_sample_time_.end() && s.time_s <= last->second) {
-    reject(s.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order, s.tx_station_id,
+    // Older than the history: a late straggler, or the ego's clock restarted and its beacon that
+    // says so is still to come (the restart clears the links).
+    const bool stale = last->second - s.time_s > options_.history_s;
+    reject(stale ? RejectReason::stale : s.time_s == last->second ? RejectReason::duplicate : RejectReason::out_of_order,
+           s.tx_station_id,
            describe(s) + " not after the link's previous sample at " + std::to_string(last->second) + " s");
     return out;
   }

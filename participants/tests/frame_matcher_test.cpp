@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -167,6 +168,118 @@ TEST(FrameMatcher, TracksANeighbourThatAppearsDisappearsAndReturns) {
   ASSERT_EQ(again.size(), 1u);
   // A new odometry chain: the two sightings' odometry must not be compared.
   EXPECT_NE(again[0].tx_segment, first[0].tx_segment);
+}
+
+TEST(FrameMatcher, ReportsANeighbourWhoseBeaconsStoppedOnceAndForgetsAllOfIt) {
+  Fixture f;
+  for (int k = 0; k <= 10; ++k) {
+    f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+    f.matcher.add_beacon(beacon(kNeighbour, 0.1 * k, 180.0));
+  }
+  ASSERT_EQ(f.matcher.add_sample(sample(0.55)).size(), 1u);
+  EXPECT_TRUE(f.matcher.take_ended().empty());
+  // Judged by the ego's clock: its beacons go on, the neighbour's stopped at 1.0 s.
+  for (int k = 11; k <= 40; ++k) f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+  EXPECT_EQ(f.matcher.neighbours(), std::vector<std::uint32_t>{kNeighbour}) << "4.0 s - 1.0 s is not > history_s";
+  f.matcher.add_beacon(beacon(kEgo, 4.1, 0.0));
+  EXPECT_TRUE(f.matcher.neighbours().empty());
+  const auto ended = f.matcher.take_ended();
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended[0].station_id, kNeighbour);
+  EXPECT_EQ(ended[0].reason, FrameMatcher::EndReason::expired);
+  EXPECT_EQ(f.matcher.stats().neighbours_expired, 1u);
+  EXPECT_TRUE(f.matcher.take_ended().empty()) << "reported once";
+  // Its link was forgotten too: a late duplicate of its sample finds no neighbour.
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.55)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::unknown_neighbour), 1u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::duplicate), 0u);
+}
+
+TEST(FrameMatcher, ForgetsANeighbourThatLeftAndTakesItsNextBeaconsAsAFreshOnes) {
+  Fixture f;
+  for (int k = 0; k <= 3; ++k) {
+    f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+    f.matcher.add_beacon(beacon(kNeighbour, 0.1 * k, 180.0));
+  }
+  const auto first = f.matcher.add_sample(sample(0.15));
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_FALSE(f.matcher.forget(kEgo)) << "the ego's beacons are the reference clock";
+  EXPECT_TRUE(f.matcher.forget(kNeighbour));
+  EXPECT_FALSE(f.matcher.forget(kNeighbour));
+  EXPECT_TRUE(f.matcher.neighbours().empty());
+  EXPECT_TRUE(f.matcher.add_sample(sample(0.25)).empty());
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::unknown_neighbour), 1u);
+  for (int k = 4; k <= 5; ++k) {
+    f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+    f.matcher.add_beacon(beacon(kNeighbour, 0.1 * k, 180.0));
+  }
+  const auto again = f.matcher.add_sample(sample(0.45));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_NE(again[0].tx_segment, first[0].tx_segment);
+  EXPECT_TRUE(f.matcher.take_ended().empty()) << "forget() is the caller's own";
+}
+
+TEST(FrameMatcher, ANeighbourBeaconFarFromTheEgosClockIsStale) {
+  Fixture f;
+  f.matcher.add_beacon(beacon(kEgo, 10.0, 0.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 6.9, 0.0));   // 3.1 s behind
+  f.matcher.add_beacon(beacon(kNeighbour, 13.1, 0.0));  // 3.1 s ahead: another clock
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::stale), 2u);
+  f.matcher.add_beacon(beacon(kNeighbour, 7.1, 0.0));
+  EXPECT_EQ(f.matcher.stats().beacons_accepted, 2u);
+}
+
+// A restarted clock: the ego's beacons (and its samples) jump back by more than history_s; the
+// jump is taken once the next beacon continues from it, and everything restarts.
+TEST(FrameMatcher, RestartsEverythingWhenTheEgosClockJumpsBackAndTheNextBeaconConfirmsIt) {
+  Fixture f;
+  auto tick = [&](double t) {
+    f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+    return f.matcher.add_beacon(beacon(kNeighbour, t, 180.0));
+  };
+  for (int k = 0; k <= 10; ++k) tick(100.0 + 0.1 * k);
+  ASSERT_EQ(f.matcher.add_sample(sample(100.55)).size(), 1u);
+  tick(90.0);  // the ego's jumped beacon waits; the neighbour's is far from the ego's clock
+  EXPECT_EQ(f.matcher.stats().time_resets, 0u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::stale), 1u);
+  EXPECT_TRUE(f.matcher.add_sample(sample(90.05)).empty());  // older than its link's last by > history_s
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::stale), 2u);
+  tick(90.1);
+  EXPECT_EQ(f.matcher.stats().time_resets, 1u);
+  const auto ended = f.matcher.take_ended();
+  ASSERT_EQ(ended.size(), 1u);
+  EXPECT_EQ(ended[0].station_id, kEgo);
+  EXPECT_EQ(ended[0].reason, FrameMatcher::EndReason::time_reset);
+  tick(90.2);
+  EXPECT_EQ(f.matcher.add_sample(sample(90.15)).size(), 1u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::out_of_order), 0u);
+  EXPECT_EQ(std::count_if(f.log.begin(), f.log.end(),
+                          [](const std::string& l) { return l.find("station 1's clock jumped back") != std::string::npos; }),
+            1);
+}
+
+TEST(FrameMatcher, AnEgoBeaconOlderThanTheHistoryFollowedByTheOldTimeLineIsALateStraggler) {
+  Fixture f;
+  for (int k = 0; k <= 50; ++k) {
+    f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+    f.matcher.add_beacon(beacon(kNeighbour, 0.1 * k, 180.0));
+  }
+  f.matcher.add_beacon(beacon(kEgo, 1.0, 0.0));  // 4 s late
+  f.matcher.add_beacon(beacon(kEgo, 5.1, 0.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 5.1, 180.0));
+  EXPECT_EQ(f.matcher.stats().time_resets, 0u);
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::stale), 1u);
+  EXPECT_EQ(f.matcher.add_sample(sample(5.05)).size(), 1u);
+  EXPECT_TRUE(f.matcher.take_ended().empty());
+}
+
+TEST(FrameMatcher, ASmallJumpBackStaysOutOfOrderUntilTheTimeCatchesUp) {
+  Fixture f;
+  for (int k = 0; k <= 20; ++k) f.matcher.add_beacon(beacon(kEgo, 0.1 * k, 0.0));
+  f.matcher.add_beacon(beacon(kEgo, 1.0, 0.0));  // 1 s back: not more than history_s
+  f.matcher.add_beacon(beacon(kEgo, 1.1, 0.0));
+  EXPECT_EQ(f.matcher.stats().count(RejectReason::out_of_order), 2u);
+  EXPECT_EQ(f.matcher.stats().time_resets, 0u);
 }
 
 TEST(FrameMatcher, IntegratesDisplacementsInTheBodyFrameOfThePreviousBeacon) {

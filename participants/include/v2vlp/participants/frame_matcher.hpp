@@ -15,6 +15,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -84,9 +85,10 @@ enum class RejectReason : int {
   non_finite,            // NaN or inf in a field
   non_positive,          // power, Lambertian order or RSS <= 0
   heading_out_of_range,  // heading outside [0, 360)
-  out_of_order,          // older than the previous input of the same station or link
+  out_of_order,          // older than the previous input of the same station or link (by at most history_s)
   duplicate,             // same time as the previous input of the same station or link
-  stale,                 // older than the beacon history kept for the station
+  stale,                 // older than the beacon history kept for the station, or a neighbour's
+                         // beacon older than the ego's clock minus history_s
   gap,                   // no bracketing beacons within the configured gap / wait
   unknown_neighbour,     // no beacon from the transmitting station (yet, or any more)
   unknown_emitter,       // the neighbour's beacons do not list this LED
@@ -105,6 +107,11 @@ struct InputStats {
   std::uint64_t samples_received = 0;
   std::uint64_t samples_matched = 0;
   std::array<std::uint64_t, kRejectReasonCount> rejected{};
+  // Stations whose clock restarted: beacons that jumped back by more than history_s (the ego's
+  // confirmed by its next beacon). The station's history restarts; the ego's restarts everything.
+  std::uint64_t time_resets = 0;
+  // Neighbours forgotten because their beacons stopped (none for history_s of the ego's time).
+  std::uint64_t neighbours_expired = 0;
 
   std::uint64_t count(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
   std::uint64_t rejected_total() const;
@@ -122,8 +129,11 @@ class RejectLog {
   using Clock = std::function<double()>;  // seconds, monotonic
   RejectLog(LogSink sink, double min_interval_s, Clock clock = {}, std::size_t max_keys = 4096);
   void report(RejectReason reason, std::uint32_t station_id, const std::string& detail);
+  // The same rate limit for a line that is no rejection (its own key per station).
+  void note(std::uint32_t station_id, const std::string& line);
 
  private:
+  void emit(int key, std::uint32_t station_id, const std::string& line);
   struct Entry { double last_logged = 0.0; std::uint64_t suppressed = 0; };
   LogSink sink_;
   double min_interval_s_;
@@ -137,8 +147,16 @@ struct FrameMatcherOptions {
   // 0.5 s = 5 periods of a 10 Hz beacon, several lost beacons in a row. The odometry chain
   // restarts after such a gap.
   double max_beacon_gap_s = 0.5;
-  // Beacons kept per station; a sample older than the oldest is stale. A station whose newest
-  // beacon is older than this (relative to the newest beacon seen) is forgotten.
+  // Beacons kept per station; a sample older than the oldest is stale. A neighbour whose newest
+  // beacon is this much older than the ego's newest (or newer: a clock the ego's samples cannot
+  // be matched against) is forgotten: its beacons stopped. Times are the sources' (no wall
+  // clock): the ego's own beacons are the reference, so that a neighbour's bad clock cannot
+  // expire the others (before the ego's first beacon: the newest beacon of any station).
+  // A station's beacon more than this before its previous one is a restarted clock: its history
+  // restarts, counted as a time reset (the ego's when its next beacon continues from the jump,
+  // else the jumped one was a late straggler: stale). A smaller jump back stays an out_of_order
+  // rejection until the time has caught up; a sample more than this before its link's previous
+  // one is stale (the ego's restart, confirmed, restarts every link).
   double history_s = 3.0;
   // A sample newer than a station's newest beacon waits for the next one; it is dropped (gap)
   // when a sample this much newer has arrived meanwhile. One beacon gap: the next beacon is late.
@@ -165,6 +183,21 @@ class FrameMatcher {
   // Stations (other than the ego) whose beacons are currently held.
   std::vector<std::uint32_t> neighbours() const;
   std::size_t pending() const { return pending_.size(); }
+
+  // Why a station's state was dropped (take_ended).
+  enum class EndReason { expired, time_reset };
+  struct StationEnd {
+    std::uint32_t station_id;
+    EndReason reason;
+  };
+  // The stations whose state the matcher dropped since the last call, in order: neighbours whose
+  // beacons stopped, and stations (the ego included) whose clock restarted. A restart of the
+  // ego's clock also drops every waiting sample and restarts every link: what was matched before
+  // it is in another time base. Their poses end there (LocalizationService disposes them).
+  std::vector<StationEnd> take_ended();
+  // Drops a neighbour's state now (its writer disposed its beacon instance: the vehicle left).
+  // Later beacons of it start a fresh station. False when it was not held (or is the ego).
+  bool forget(std::uint32_t station_id);
 
  private:
   struct BeaconRecord {
@@ -196,18 +229,29 @@ class FrameMatcher {
   Lookup try_match(const PhotodiodeData& s, MatchedSample& out);
   Lookup interpolate(std::uint32_t station_id, double t, StationState& out);
   void drain_pending(std::vector<MatchedSample>& out);
-  void forget_old_stations(double newest_time);
+  void forget_old_stations(double reference_time);
+  // The source time neighbours are judged against: the ego's newest beacon time.
+  double reference_time() const { return ego_seen_ ? ego_time_ : newest_beacon_time_; }
+  bool reference_known() const { return ego_seen_ || newest_beacon_time_ > -1e300; }
+  void restart_station(std::uint32_t station_id, double last_s, double now_s);
+  // Records a beacon that passed every check (and completes what it can).
+  void accept_beacon(const BeaconData& beacon, std::vector<MatchedSample>& out);
+  bool drop_station(std::uint32_t station_id);
 
   VehicleConfig ego_;
   FrameMatcherOptions options_;
   RejectLog log_;
   InputStats stats_;
   std::map<std::uint32_t, Station> stations_;
-  std::map<std::uint32_t, double> last_beacon_time_;  // kept after a station is forgotten
+  std::map<std::uint32_t, double> last_beacon_time_;  // of the stations held (bounded memory)
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> last_sample_time_;  // (detector, tx, led)
   std::deque<PhotodiodeData> pending_;
   std::uint64_t next_segment_ = 1;
   double newest_beacon_time_ = -1e300;
+  bool ego_seen_ = false;
+  double ego_time_ = -1e300;
+  std::vector<StationEnd> ended_;
+  std::optional<BeaconData> ego_restart_;  // an ego beacon that jumped back, judged with the next
 };
 
 }  // namespace v2vlp::participants
