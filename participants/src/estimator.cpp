@@ -1,6 +1,7 @@
 #include "v2vlp/participants/estimator.hpp"
 
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include "v2vlp/localization/angles.hpp"
@@ -50,6 +51,11 @@ TwoSampleEstimator::TwoSampleEstimator(TwoSampleEstimatorOptions options) : opti
   positive(options_.min_rotation_rad, "min_rotation_rad");
   // The solver validates its own options; build one to fail here rather than on the first pair.
   (void)TwoSampleSolver(Channel::from_constants(1.0, 1.0, 0.0, 1.0), options_.solver);
+}
+
+void TwoSampleEstimator::forget(std::uint32_t neighbour) {
+  for (auto it = links_.begin(); it != links_.end();)
+    it = std::get<1>(it->first) == neighbour ? links_.erase(it) : std::next(it);
 }
 
 std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s2) {

@@ -102,6 +102,19 @@ void WindowPoseEstimator::forget_old_neighbours(double newest) {
   }
 }
 
+void WindowPoseEstimator::forget(std::uint32_t neighbour) {
+  neighbours_.erase(neighbour);
+  // The newest time is the remaining neighbours' (a restarted clock's samples are older).
+  newest_time_s_ = -1e300;
+  for (const auto& [id, n] : neighbours_)
+    if (!n.instants.empty()) newest_time_s_ = std::max(newest_time_s_, n.instants.back().time_s);
+}
+
+void WindowPoseEstimator::reset() {
+  neighbours_.clear();
+  newest_time_s_ = -1e300;
+}
+
 std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& s) {
   ++stats_.samples;
   std::vector<RelativePoseEstimate> out;
@@ -387,6 +400,14 @@ std::vector<RelativePoseEstimate> CompositeEstimator::add(const MatchedSample& s
     out.insert(out.end(), std::make_move_iterator(poses.begin()), std::make_move_iterator(poses.end()));
   }
   return out;
+}
+
+void CompositeEstimator::forget(std::uint32_t neighbour) {
+  for (auto& e : estimators_) e->forget(neighbour);
+}
+
+void CompositeEstimator::reset() {
+  for (auto& e : estimators_) e->reset();
 }
 
 EstimatorStats CompositeEstimator::stats() const {

@@ -327,6 +327,47 @@ TEST(WindowPoseEstimator, ANeighbourThatLeavesStopsProducingPosesAndIsForgotten)
   EXPECT_EQ(r.neighbours_at_end, std::vector<std::uint32_t>{3});
 }
 
+// The service ends a neighbour's stream (it left, its beacons stopped, its clock restarted):
+// forget() drops its state at once, and its next samples start afresh (no warm start, no learned
+// bias, no "stale" for samples older than what was forgotten).
+TEST(WindowPoseEstimator, ForgetsANeighbourOnRequestAndTakesItsNextSamplesAsAFreshNeighbours) {
+  Rng rng(8);
+  auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+  const auto events = test::drive_events(ego, {leader}, 2.0);
+  FrameMatcher matcher(ego.config, {}, {});
+  std::vector<MatchedSample> matched;
+  for (const auto& e : events)
+    for (auto& m : e.beacon ? matcher.add_beacon(e.b) : matcher.add_sample(e.p)) matched.push_back(m);
+  WindowPoseEstimator est(ego.config);
+  std::size_t k = 0;
+  for (; k < matched.size() && matched[k].time_s < 1.0; ++k) est.add(matched[k]);
+  ASSERT_EQ(est.neighbours(), std::vector<std::uint32_t>{2});
+  est.forget(2);
+  EXPECT_TRUE(est.neighbours().empty());
+  EXPECT_FALSE(est.heading_bias_rad(2));
+  // Back to earlier samples (a restarted clock): not stale, a fresh neighbour's window.
+  int poses = 0;
+  for (std::size_t j = 0; j < matched.size(); ++j) poses += static_cast<int>(est.add(matched[j]).size());
+  EXPECT_EQ(est.stats().stale, 0u);
+  EXPECT_GT(poses, 0);
+  est.reset();
+  EXPECT_TRUE(est.neighbours().empty());
+}
+
+TEST(TwoSampleEstimator, ForgetsTheLinksOfANeighbourOnRequest) {
+  TwoSampleEstimator est;
+  MatchedSample s;
+  s.tx_station_id = 2;
+  est.add(s);
+  s.tx_station_id = 3;
+  est.add(s);
+  EXPECT_EQ(est.links(), 2u);
+  est.forget(2);
+  EXPECT_EQ(est.links(), 1u);
+  est.reset();
+  EXPECT_EQ(est.links(), 0u);
+}
+
 TEST(WindowPoseEstimator, PublishesAtMostOnceEveryUpdatePeriodPerNeighbourAndMethod) {
   Rng rng(9);
   for (const double period : {0.1, 0.25}) {

@@ -66,6 +66,12 @@ class PoseEstimator {
   // Poses that this sample completes (none, or one per solved pair / window).
   virtual std::vector<RelativePoseEstimate> add(const MatchedSample& sample) = 0;
   virtual EstimatorStats stats() const = 0;
+  // The neighbour's stream ended (it left, its beacons stopped, or its clock restarted): drop
+  // what is kept of it, so that nothing of it is published before its samples resume and it
+  // starts afresh then. An estimator without per-neighbour state need not override it.
+  virtual void forget(std::uint32_t /*neighbour_station_id*/) {}
+  // Every stream ended (the ego's clock restarted): drop every neighbour's state.
+  virtual void reset() {}
 };
 
 struct TwoSampleEstimatorOptions {
@@ -102,6 +108,9 @@ class TwoSampleEstimator final : public PoseEstimator {
   explicit TwoSampleEstimator(TwoSampleEstimatorOptions options = {});
   std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
   EstimatorStats stats() const override { return stats_; }
+  void forget(std::uint32_t neighbour_station_id) override;
+  void reset() override { links_.clear(); }
+  std::size_t links() const { return links_.size(); }  // diagnostics and tests
 
  private:
   TwoSampleEstimatorOptions options_;

@@ -137,6 +137,8 @@ class WindowPoseEstimator final : public PoseEstimator {
   explicit WindowPoseEstimator(const VehicleConfig& ego, WindowPoseEstimatorOptions options = {});
   std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
   EstimatorStats stats() const override { return stats_; }
+  void forget(std::uint32_t neighbour_station_id) override;
+  void reset() override;
   const WindowPoseEstimatorOptions& options() const { return options_; }
   // Neighbours currently tracked (diagnostics and tests).
   std::vector<std::uint32_t> neighbours() const;
@@ -201,6 +203,8 @@ class CompositeEstimator final : public PoseEstimator {
   explicit CompositeEstimator(std::vector<std::unique_ptr<PoseEstimator>> estimators);
   std::vector<RelativePoseEstimate> add(const MatchedSample& sample) override;
   EstimatorStats stats() const override;
+  void forget(std::uint32_t neighbour_station_id) override;
+  void reset() override;
 
  private:
   std::vector<std::unique_ptr<PoseEstimator>> estimators_;
