@@ -41,6 +41,9 @@ void print_stats(std::ostream& os, std::uint32_t station, const vp::ServiceStats
     os << ", fixed-light fixes " << s.absolute_poses_published << "/" << f.instants << " (degenerate " << f.degenerate
        << ", uncertain " << f.uncertain << ", not converged " << f.not_converged << ", late " << f.late
        << ", invalid " << f.invalid << ")";
+  if (s.input.neighbours_expired || s.neighbours_left || s.input.time_resets)
+    os << ", neighbours expired " << s.input.neighbours_expired << ", left " << s.neighbours_left << ", time resets "
+       << s.input.time_resets << " (pose instances disposed " << s.pose_instances_disposed << ")";
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r)
     if (s.input.rejected[r]) os << ", " << vp::to_string(static_cast<vp::RejectReason>(r)) << " " << s.input.rejected[r];
   os << "\n";

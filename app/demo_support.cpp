@@ -343,12 +343,16 @@ void add_stats(vp::ServiceStats& sum, const vp::ServiceStats& s) {
   sum.input.samples_received += s.input.samples_received;
   sum.input.samples_matched += s.input.samples_matched;
   for (std::size_t r = 0; r < vp::kRejectReasonCount; ++r) sum.input.rejected[r] += s.input.rejected[r];
+  sum.input.time_resets += s.input.time_resets;
+  sum.input.neighbours_expired += s.input.neighbours_expired;
   sum.estimator += s.estimator;
   sum.poses_published += s.poses_published;
   sum.publish_failures += s.publish_failures;
   sum.fixed_lights += s.fixed_lights;
   sum.absolute_poses_published += s.absolute_poses_published;
   sum.misbehaviour += s.misbehaviour;
+  sum.neighbours_left += s.neighbours_left;
+  sum.pose_instances_disposed += s.pose_instances_disposed;
 }
 }  // namespace
 

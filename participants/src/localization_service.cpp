@@ -15,6 +15,7 @@
 #include "v2vlp/participants/rx_station_filter.hpp"
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp/participants/wire.hpp"
+#include "v2vlp_typesPubSubTypes.h"
 
 namespace v2vlp::participants {
 
@@ -28,8 +29,14 @@ class LocalizationService::Listener : public dds::DataReaderListener {
     dds::SampleInfo info;
     if (kind_ == Kind::beacon) {
       msg::Beacon m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
-        if (info.valid_data) owner_.handle_beacon(from_msg(m));
+      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {
+          owner_.handle_beacon(from_msg(m));
+        } else if (info.instance_state == dds::NOT_ALIVE_DISPOSED_INSTANCE_STATE ||
+                   info.instance_state == dds::NOT_ALIVE_NO_WRITERS_INSTANCE_STATE) {
+          owner_.handle_beacon_end(info.instance_handle);  // the vehicle left, or its last writer
+        }
+      }
     } else {
       msg::PhotodiodeSample m;
       while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK)
@@ -190,7 +197,56 @@ void LocalizationService::handle_beacon(const BeaconData& beacon) {
   const std::uint64_t accepted = matcher_.stats().beacons_accepted;
   auto matched = matcher_.add_beacon(beacon);
   if (matcher_.stats().beacons_accepted > accepted) misbehaviour_.add_beacon(beacon);
+  // Streams that ended with this beacon end before the samples it completes go on (those are of
+  // stations still held, or of the restarted clock's new time base).
+  end_streams();
   publish(matched);
+}
+
+void LocalizationService::handle_beacon_end(const eprosima::fastrtps::rtps::InstanceHandle_t& instance) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Fast DDS 2.9 fills in neither the key of a not-alive sample nor get_key_value (unsupported):
+  // the station is the neighbour held whose key hashes to the instance. The ego's own beacons
+  // ending ends no neighbour's stream: its poses stop as its samples stop matching.
+  msg::BeaconPubSubType type;
+  for (const std::uint32_t id : matcher_.neighbours()) {
+    msg::Beacon key;
+    key.station_id(id);
+    eprosima::fastrtps::rtps::InstanceHandle_t handle;
+    if (!type.getKey(&key, &handle) || !(handle == instance)) continue;
+    matcher_.forget(id);
+    ++counters_.neighbours_left;
+    estimator_->forget(id);
+    dispose_pose(id);
+    return;
+  }
+}
+
+void LocalizationService::end_streams() {
+  // Called with mutex_ held.
+  for (const auto& e : matcher_.take_ended()) {
+    if (e.station_id != station_id_) {
+      estimator_->forget(e.station_id);
+      dispose_pose(e.station_id);
+      continue;
+    }
+    // The ego's clock restarted: every pose so far is of the old time base.
+    estimator_->reset();
+    const std::set<std::uint32_t> alive = pose_instances_;
+    for (const auto id : alive) dispose_pose(id);
+  }
+}
+
+void LocalizationService::dispose_pose(std::uint32_t neighbour) {
+  if (pose_instances_.erase(neighbour) == 0) return;  // none published since it began
+  msg::RelativePose key;
+  key.ego_station_id(station_id_);
+  key.neighbour_station_id(neighbour);
+  if (pose_writer_->writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) ==
+      ReturnCode_t::RETCODE_OK)
+    ++counters_.pose_instances_disposed;
+  else
+    ++counters_.publish_failures;
 }
 
 void LocalizationService::handle_sample(const PhotodiodeData& sample) {
@@ -217,10 +273,12 @@ void LocalizationService::publish(const std::vector<MatchedSample>& matched) {
     if (!misbehaviour_.admit(m)) continue;  // an excluded neighbour's
     for (const auto& pose : misbehaviour_.filter(estimator_->add(m))) {
       msg::RelativePose out = to_msg(pose);
-      if (pose_writer_->writer().write(&out))
+      if (pose_writer_->writer().write(&out)) {
         ++counters_.poses_published;
-      else
+        pose_instances_.insert(pose.neighbour_station_id);
+      } else {
         ++counters_.publish_failures;
+      }
     }
   }
 }

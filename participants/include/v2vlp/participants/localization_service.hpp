@@ -13,6 +13,14 @@
 //   v2vlp::participants::LocalizationService service(*participant, my_vehicle_config);
 //   ...                                                       // runs on DDS's threads
 //
+// A neighbour's pose stream ends when its vehicle leaves (its writer disposes its beacon
+// instance, or the instance loses its last writer), when its beacons stop (none for the
+// matcher's history_s of the ego's own beacon time: FrameMatcherOptions), or when its clock
+// restarts (a jump back by more than history_s; the ego's restart ends every stream). Then the
+// service disposes its "v2vlp/relative_pose" instance, so that readers drop its last pose at
+// once, and the estimators forget it: no pose of it is published until its samples match again,
+// as a fresh neighbour's.
+//
 // RAII: the constructor throws std::runtime_error naming the step that failed (and
 // std::invalid_argument on invalid options or configuration); the destructor deletes exactly
 // the entities the constructor created. Bad input never throws: it is counted (stats()).
@@ -21,6 +29,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,6 +47,9 @@ class ContentFilteredTopic;
 class DataReader;
 class Subscriber;
 }  // namespace eprosima::fastdds::dds
+namespace eprosima::fastrtps::rtps {
+struct InstanceHandle_t;
+}
 
 namespace v2vlp::participants {
 
@@ -79,6 +91,11 @@ struct ServiceStats {
   FixedLightStats fixed_lights;           // zero without a light map
   std::uint64_t absolute_poses_published = 0;
   MisbehaviourStats misbehaviour;
+  // Neighbours whose beacon instance was disposed or lost its writers (input.neighbours_expired:
+  // those whose beacons stopped; input.time_resets: restarted clocks).
+  std::uint64_t neighbours_left = 0;
+  // Relative-pose instances disposed because their neighbour's stream ended.
+  std::uint64_t pose_instances_disposed = 0;
 };
 
 class LocalizationService {
@@ -100,6 +117,10 @@ class LocalizationService {
   class Listener;
   void handle_beacon(const BeaconData& beacon);
   void handle_sample(const PhotodiodeData& sample);
+  // The writer disposed a beacon instance, or its last writer went.
+  void handle_beacon_end(const eprosima::fastrtps::rtps::InstanceHandle_t& instance);
+  void end_streams();  // of the stations the matcher dropped
+  void dispose_pose(std::uint32_t neighbour);
   void publish(const std::vector<MatchedSample>& matched);
   void publish(const AbsolutePoseEstimate& fix);
   void release() noexcept;
@@ -112,6 +133,7 @@ class LocalizationService {
   std::unique_ptr<PoseEstimator> estimator_;
   std::unique_ptr<FixedLightTracker> lights_;  // with a light map and a roof detector
   ServiceStats counters_;
+  std::set<std::uint32_t> pose_instances_;  // neighbours whose pose instance is alive
 
   std::shared_ptr<Topics> topics_;
   eprosima::fastdds::dds::DomainParticipant& participant_;
