@@ -232,6 +232,7 @@ void LocalizationService::end_streams() {
     }
     // The ego's clock restarted: every pose so far is of the old time base.
     estimator_->reset();
+    misbehaviour_.restart_clock();
     const std::set<std::uint32_t> alive = pose_instances_;
     for (const auto id : alive) dispose_pose(id);
   }

@@ -275,6 +275,22 @@ TEST(MisbehaviourDetector, AHeadingJumpFasterThanACarTurnsExcludesTheStationFrom
   EXPECT_EQ(det.stats().heading_jumps, 1u);
 }
 
+// The ego's clock restarted (the service's frame matcher says so): the old time base's state
+// goes; its counts stay.
+TEST(MisbehaviourDetector, ARestartedClockForgetsTheOldTimeBaseAndKeepsTheCounts) {
+  MisbehaviourDetector det(kEgo, {});
+  det.add_beacon(beacon(1.00, 10.0));
+  det.add_beacon(beacon(1.05, 28.0));
+  ASSERT_TRUE(det.excluded(kLeader, 1.05));
+  det.restart_clock();
+  EXPECT_FALSE(det.excluded(kLeader, 1.05));
+  EXPECT_EQ(det.stats().flagged, 1u);
+  // The new time base is judged afresh: its first beacon has no predecessor.
+  det.add_beacon(beacon(0.10, 90.0));
+  det.add_beacon(beacon(0.15, 92.0));
+  EXPECT_EQ(det.stats().heading_jumps, 1u);
+}
+
 TEST(MisbehaviourDetector, ADisplacementFasterThanACarDrivesIsCountedFromDisplacementsAndOdometers) {
   MisbehaviourDetector det(kEgo);
   // 3.6 m in 0.05 s = 72 m/s > 70 m/s (the bound is 3.5 m + 6 sigma of the declared 1 mm).

@@ -161,6 +161,13 @@ class MisbehaviourDetector {
   // The poses that may be published: those of suspect or excluded neighbours removed (counted).
   std::vector<RelativePoseEstimate> filter(std::vector<RelativePoseEstimate> poses);
 
+  // The ego's clock restarted (the frame matcher's time reset): every time kept is of the old
+  // time base, exclusions included (no new time falls in them), so all of it goes.
+  void restart_clock() {
+    stations_.clear();
+    newest_s_ = -1e300;
+  }
+
   // Diagnostics and tests: whether the station is excluded at time t / suspect now.
   bool excluded(std::uint32_t station_id, double time_s) const;
   bool suspect(std::uint32_t station_id) const;
