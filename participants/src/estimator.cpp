@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -209,6 +210,11 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   e.candidates = static_cast<int>(kept.size());
   e.status = kept.size() == 1 ? "ok" : "ambiguous";
   return e;
+}
+
+void TwoSampleEstimator::forget(std::uint32_t neighbour) {
+  for (auto it = links_.begin(); it != links_.end();)
+    it = std::get<1>(it->first) == neighbour ? links_.erase(it) : std::next(it);
 }
 
 std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s2) {
