@@ -122,8 +122,7 @@ struct Bridge::Impl {
     for (BridgeSink* s : sinks) f(*s);
   }
 
-  VehicleState& appear(const std::string& id, double time) {
-    VehicleDescription d = traffic.describe(id);
+  VehicleState& appear(const std::string& id, const VehicleDescription& d, double time) {
     const std::uint32_t station = next_station_id++;
     station_ids[id] = station;
     Rng rng = vehicle_rng(config.seed, station, kSensorsSalt);
@@ -249,16 +248,21 @@ struct Bridge::Impl {
     const double t_prev = traffic.time_s();
     const TrafficStep ts = traffic.step();
     const double t = ts.time_s;
-    ++counters.steps;
 
     const std::set<std::string> started(ts.teleport_started.begin(), ts.teleport_started.end());
     const std::set<std::string> ended(ts.teleport_ended.begin(), ts.teleport_ended.end());
     const std::set<std::string> arrived(ts.arrived.begin(), ts.arrived.end());
+    // Every question to SUMO before the first event of the step: when SUMO fails (a TraCI
+    // server gone) the sinks hold whole steps, never part of one.
+    std::map<std::string, VehicleDescription> described;
+    for (const VehicleKinematics& k : ts.vehicles)
+      if (vehicles.count(k.sumo_id) == 0) described.emplace(k.sumo_id, traffic.describe(k.sumo_id));
+    ++counters.steps;  // whole steps only
     std::set<std::string> seen;
     for (const VehicleKinematics& k : ts.vehicles) {
       seen.insert(k.sumo_id);
       auto it = vehicles.find(k.sumo_id);
-      VehicleState& v = it != vehicles.end() ? it->second : appear(k.sumo_id, t);
+      VehicleState& v = it != vehicles.end() ? it->second : appear(k.sumo_id, described.at(k.sumo_id), t);
       const Pose2 pose = sumo_to_centre_pose({k.front_x_m, k.front_y_m}, k.angle_deg, v.config.length_m);
       const bool continuous = v.present && !v.teleporting && ended.count(k.sumo_id) == 0;
       v.has_prev = continuous;

@@ -20,6 +20,7 @@ class LibtraciSimulation final : public ApiSimulation {
     if (g_libtraci_in_use.exchange(true))
       throw std::runtime_error("libtraci: another TraCI connection of the bridge is open in this process");
     const std::string where = o.host + ":" + std::to_string(o.port);
+    server_ = "the SUMO server at " + where;
     try {
       try {
         api::Simulation::init(o.port, o.connect_retries, o.host);

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -41,6 +42,23 @@ class ApiSimulation : public TrafficSimulation {
     for (const std::string& id : api::Vehicle::getIDList()) subscribe(id);
   }
 
+  // Runs one call into SUMO: any failure becomes a TrafficError naming the library, the server
+  // (libtraci), the call and the simulation time of the last completed step. libtraci reports a
+  // server that went away as a socket error (a std::runtime_error), an error answer of the
+  // server as a libsumo::TraCIException.
+  template <class F>
+  auto call(const std::string& what, F&& f) -> decltype(f()) {
+    try {
+      return f();
+    } catch (const libsumo::TraCIException& e) {
+      throw TrafficError(prefix() + (server_.empty() ? "SUMO" : server_) + " refused " + what + " at simulation time " +
+                             time_text() + " s: " + e.what(), time_);
+    } catch (const std::exception& e) {
+      throw TrafficError(prefix() + (server_.empty() ? "SUMO failed" : "lost the connection to " + server_) +
+                             " at simulation time " + time_text() + " s (" + what + "): " + e.what(), time_);
+    }
+  }
+
   const SumoVersion& version() const override { return version_; }
   double step_length_s() const override { return step_length_; }
   double time_s() const override { return time_; }
@@ -48,9 +66,9 @@ class ApiSimulation : public TrafficSimulation {
 
   TrafficStep step() override {
     TrafficStep s;
-    try {
+    call("step", [&] {
       api::Simulation::step();
-      s.time_s = time_ = api::Simulation::getTime();
+      s.time_s = api::Simulation::getTime();
       s.departed = api::Simulation::getDepartedIDList();
       s.arrived = api::Simulation::getArrivedIDList();
       s.teleport_started = api::Simulation::getStartingTeleportIDList();
@@ -76,16 +94,15 @@ class ApiSimulation : public TrafficSimulation {
           continue;  // not on the network (teleporting, parked off-road)
         s.vehicles.push_back(std::move(k));
       }
-    } catch (const libsumo::TraCIException& e) {
-      throw std::runtime_error(std::string(V2VLP_SUMO_API_NAME) + ": step at t=" + std::to_string(time_) + " s: " + e.what());
-    }
+    });
+    time_ = s.time_s;  // only now: a failure names the last step that completed
     std::sort(s.vehicles.begin(), s.vehicles.end(),
               [](const VehicleKinematics& a, const VehicleKinematics& b) { return a.sumo_id < b.sumo_id; });
     return s;
   }
 
   VehicleDescription describe(const std::string& sumo_id) override {
-    try {
+    return call("describe vehicle '" + sumo_id + "'", [&] {
       VehicleDescription d;
       d.sumo_id = sumo_id;
       d.type_id = api::Vehicle::getTypeID(sumo_id);
@@ -93,14 +110,24 @@ class ApiSimulation : public TrafficSimulation {
       d.length_m = api::Vehicle::getLength(sumo_id);
       d.width_m = api::Vehicle::getWidth(sumo_id);
       return d;
-    } catch (const libsumo::TraCIException& e) {
-      throw std::runtime_error(std::string(V2VLP_SUMO_API_NAME) + ": describe vehicle '" + sumo_id + "': " + e.what());
-    }
+    });
   }
 
-  int min_expected_vehicles() override { return api::Simulation::getMinExpectedNumber(); }
+  int min_expected_vehicles() override {
+    return call("getMinExpectedNumber", [] { return api::Simulation::getMinExpectedNumber(); });
+  }
+
+ protected:
+  // "the SUMO server at HOST:PORT" for a TraCI client; empty for the embedded SUMO.
+  std::string server_;
 
  private:
+  static std::string prefix() { return std::string(V2VLP_SUMO_API_NAME) + ": "; }
+  std::string time_text() const {
+    std::ostringstream o;
+    o << time_;
+    return o.str();
+  }
   void subscribe(const std::string& id) {
     if (!subscribed_.insert(id).second) return;
     api::Vehicle::subscribe(id, {libsumo::VAR_POSITION, libsumo::VAR_ANGLE, libsumo::VAR_SPEED});

@@ -35,7 +35,11 @@ struct ScriptedTraffic final : TrafficSimulation {
   double time_s() const override { return t; }
   int min_expected_vehicles() override { return 1; }
   double end_time_s() const override { return 1e9; }
-  VehicleDescription describe(const std::string& id) override { return {id, "car", "passenger", kLength, 1.8}; }
+  std::set<std::string> fail_describe;  // SUMO fails when asked about these (a server gone)
+  VehicleDescription describe(const std::string& id) override {
+    if (fail_describe.count(id) != 0) throw TrafficError("scripted: describe vehicle '" + id + "' failed", t);
+    return {id, "car", "passenger", kLength, 1.8};
+  }
 
   static std::vector<std::string> at(const std::map<double, std::vector<std::string>>& m, double t) {
     for (const auto& [time, ids] : m)
@@ -315,6 +319,40 @@ TEST(BridgeConfig, RejectsInvalidValuesNamingTheField) {
   c = BridgeConfig{};
   c.first_station_id = 0;
   EXPECT_THROW(Bridge(traffic, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace v2vlp::sim_bridge
+
+namespace v2vlp::sim_bridge {
+namespace {
+
+// SUMO failing inside a step (here: asked about the second of two new vehicles) leaves the sinks
+// with every earlier step, whole, and nothing of the failing one: not the first vehicle's arrival,
+// no beacon, sample or truth of that step.
+TEST(Bridge, ASumoFailureInsideAStepEmitsNothingOfThatStep) {
+  ScriptedTraffic traffic;
+  traffic.motions["a"] = straight(0.0, 0.0, 0.0, 10.0);
+  traffic.motions["b"] = straight(20.0, 0.0, 0.0, 10.0, 1.0);
+  traffic.motions["c"] = straight(40.0, 0.0, 0.0, 10.0, 1.0);
+  traffic.fail_describe = {"c"};
+  Bridge bridge(traffic, noiseless());
+  Recorder rec;
+  bridge.add_sink(rec);
+  double last = 0.0;
+  try {
+    for (;;) last = bridge.step();
+  } catch (const TrafficError& e) {
+    EXPECT_NE(std::string(e.what()).find("'c'"), std::string::npos) << e.what();
+  }
+  EXPECT_NEAR(last, 1.0 - kStep, 1e-9) << "the step to 1.0 s, where b and c depart, failed";
+  ASSERT_EQ(rec.appeared.size(), 1u);
+  EXPECT_EQ(rec.appeared[0].description.sumo_id, "a");
+  for (const Beacon& b : rec.beacons) EXPECT_LE(b.time_s, last + 1e-9);
+  for (const PhotodiodeSample& x : rec.samples) EXPECT_LE(x.time_s, last + 1e-9);
+  ASSERT_FALSE(rec.truth.empty());
+  EXPECT_NEAR(rec.truth.back().time_s, last, 1e-9);
+  EXPECT_EQ(bridge.counters().steps, static_cast<std::uint64_t>(std::llround(last / kStep)));
 }
 
 }  // namespace

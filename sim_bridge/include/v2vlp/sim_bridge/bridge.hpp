@@ -144,6 +144,8 @@ class Bridge {
   void add_sink(BridgeSink& sink);  // not owned; must outlive the bridge's use
 
   // One SUMO step and everything it implies for the sinks. Returns the new simulation time.
+  // Throws TrafficError when SUMO fails: the sinks then have every earlier step, whole, and
+  // nothing of this one.
   double step();
   // Steps until the simulation time reaches until_s or the scenario's end (or the traffic is
   // over when stop_when_empty): returns the number of steps made.

@@ -7,6 +7,7 @@
 // those to one copy; their APIs are in separate namespaces (libsumo::, libtraci::).
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,13 +41,25 @@ SumoVersion parse_sumo_version(int api, const std::string& text);
 // Oldest SUMO the bridge is tested with.
 inline constexpr int kMinSumoMajor = 1, kMinSumoMinor = 15;
 
+// SUMO failed during the run (an error it reported, or a TraCI server that went away): the
+// message names the library, the server (libtraci) and the simulation time of the last step that
+// completed. The simulation cannot go on; what was emitted up to time_s() is complete.
+class TrafficError : public std::runtime_error {
+ public:
+  TrafficError(const std::string& what, double time_s) : std::runtime_error(what), time_s_(time_s) {}
+  double time_s() const { return time_s_; }  // the last completed step's time
+
+ private:
+  double time_s_;
+};
+
 class TrafficSimulation {
  public:
   virtual ~TrafficSimulation() = default;
   virtual const SumoVersion& version() const = 0;
   virtual double step_length_s() const = 0;
   virtual double time_s() const = 0;
-  // Advances one step. Throws std::runtime_error when SUMO fails.
+  // Advances one step. Throws TrafficError when SUMO fails (then and in the two below).
   virtual TrafficStep step() = 0;
   virtual VehicleDescription describe(const std::string& sumo_id) = 0;
   // Vehicles on the network plus those still to depart: 0 when the traffic is over.
