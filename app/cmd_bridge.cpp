@@ -27,6 +27,9 @@ namespace po = boost::program_options;
 namespace vp = v2vlp::participants;
 namespace sb = v2vlp::sim_bridge;
 
+// Exit status when SUMO fails mid-run (2: the run could not start, bad options).
+constexpr int kExitSumoFailed = 3;
+
 double positive(const po::variables_map& vm, const char* name) {
   const double v = vm[name].as<double>();
   if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(std::string("--") + name + " must be finite and > 0");
@@ -46,7 +49,9 @@ int run_bridge(int argc, char** argv) {
       "station) over DDS (times in the payload are simulation time) and/or writes the replay\n"
       "files of `v2vlp vehicle --replay DIR`\n"
       "(beacons.csv, photodiode.csv, truth.csv, links.csv, stations.csv, fleet.json, gnss.csv)\n"
-      "into --csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n\nOptions");
+      "into --csv-out. Stops at --duration, the scenario's end, the end of traffic, or SIGINT/SIGTERM.\n"
+      "When SUMO fails mid-run (a TraCI server that dies) it names the failure, finishes the files\n"
+      "with every whole step up to it and exits with status 3.\n\nOptions");
   opts.add_options()
       ("help,h", "show this help")
       ("scenario", po::value(&scenario), "SUMO scenario (.sumocfg), run in this process through libsumo")
@@ -148,12 +153,26 @@ int run_bridge(int argc, char** argv) {
   loop.duration_s = duration;
   loop.realtime = realtime;
   loop.label = "v2vlp bridge: ";
-  const auto result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
+  v2vlp::app::LoopResult result;
+  // SUMO failing mid-run (a TraCI server killed, a scenario error) ends the run with an error,
+  // but what was made up to the last whole step is kept: the files are finished and committed.
+  std::optional<sb::TrafficError> failure;
+  const double start_s = bridge.time_s();
+  try {
+    result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
+  } catch (const sb::TrafficError& e) {
+    failure = e;
+    result.end_time_s = counts.steps() > 0 ? counts.last_step_s() : start_s;  // what the files hold
+    std::cerr << "v2vlp bridge: error: " << e.what() << std::endl;
+  }
 
   const auto& c = bridge.counters();
-  std::cerr << "v2vlp bridge: " << (result.interrupted ? "interrupted" : "done") << " at t = " << result.end_time_s
-            << " s after " << result.wall_s << " s: " << c.appeared << " vehicles, " << c.beacons << " beacons, "
-            << c.samples << " photodiode samples, " << c.truths << " truth rows";
+  std::cerr << "v2vlp bridge: " << (failure ? "stopped by the SUMO failure" : result.interrupted ? "interrupted" : "done")
+            << " at t = " << result.end_time_s << " s";
+  if (!failure) std::cerr << " after " << result.wall_s << " s";
+  std::cerr << ": " << c.steps << " steps, " << c.appeared << " vehicles (" << c.disappeared << " left), "
+            << c.teleports << " teleports, " << c.beacons << " beacons, " << c.samples << " photodiode samples, "
+            << c.truths << " truth rows";
   if (dds_sink) std::cerr << ", " << dds_sink->rejected().total() << " refused by DDS";
   if (lossy && (lossy->dropped_beacons() || lossy->dropped_samples()))
     std::cerr << ", " << lossy->dropped_beacons() << " beacons and " << lossy->dropped_samples() << " samples lost (--drop)";
@@ -162,9 +181,10 @@ int run_bridge(int argc, char** argv) {
     csv->finish();
     links->finish();
     staged->commit();
-    std::cerr << "v2vlp bridge: replay files in " << csv_out << " (" << links->rows() << " link rows)\n";
+    std::cerr << "v2vlp bridge: replay files in " << csv_out << " (" << links->rows() << " link rows"
+              << (failure ? ", complete up to the failure" : "") << ")\n";
   }
-  return 0;
+  return failure ? kExitSumoFailed : 0;
 }
 
 }  // namespace

@@ -205,12 +205,19 @@ class CountingSink final : public sim_bridge::BridgeSink {
   void on_vehicle_appeared(const sim_bridge::VehicleAppeared&) override { ++vehicles_; }
   void on_vehicle_disappeared(const sim_bridge::VehicleDisappeared&) override { --vehicles_; }
   void on_photodiode_sample(const sim_bridge::PhotodiodeSample&) override { ++samples_; }
+  void on_step_end(double time_s) override {
+    last_step_s_ = time_s;
+    ++steps_;
+  }
   long vehicles() const { return vehicles_; }
   std::uint64_t samples() const { return samples_; }
+  std::uint64_t steps() const { return steps_; }  // whole steps
+  double last_step_s() const { return last_step_s_; }  // the time of the last whole step
 
  private:
   long vehicles_ = 0;
-  std::uint64_t samples_ = 0;
+  std::uint64_t samples_ = 0, steps_ = 0;
+  double last_step_s_ = 0.0;
 };
 
 struct LoopOptions {

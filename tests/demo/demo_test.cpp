@@ -4,6 +4,8 @@
 //    run's own poses.csv and truth.csv;
 //  - the gnss_diff baseline from the run's gnss.csv is in the report;
 //  - the bridge through libtraci against a `sumo` server this test starts on a free port;
+//  - that server killed mid-run: the bridge names the failure, exits with status 3 and leaves
+//    complete files up to its last whole step;
 //  - bad input (a missing scenario, no server) fails with exit status 2 and writes nothing.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -19,6 +21,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <tuple>
 #include <nlohmann/json.hpp>
@@ -236,10 +239,72 @@ class SumoServer {
     ::waitpid(pid_, nullptr, 0);
   }
   bool started() const { return pid_ > 0; }
+  // SIGKILL: the server dies at once, without closing its TraCI connection.
+  void kill_now() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
 
  private:
   pid_t pid_ = -1;
 };
+
+// `v2vlp args...` as a child process that runs while the test acts (stdout and stderr to files
+// of `dir`); killed at the end of the scope if it still runs.
+class RunningCli {
+ public:
+  RunningCli(const std::vector<std::string>& args, const std::string& dir)
+      : out_(dir + "/cli.stdout"), err_(dir + "/cli.stderr") {
+    std::vector<std::string> storage{cli_path()};
+    storage.insert(storage.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : storage) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    posix_spawn_file_actions_addopen(&actions, 2, err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    if (posix_spawn(&pid_, storage[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
+  }
+  ~RunningCli() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  bool started() const { return pid_ > 0; }
+  std::string err() const { return slurp(err_); }
+  // The wait status once the process has ended, or nullopt when it still runs after `limit`.
+  std::optional<int> wait_for(std::chrono::milliseconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    for (;;) {
+      int status = 0;
+      if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return status;
+      }
+      if (std::chrono::steady_clock::now() > end) return std::nullopt;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+
+ private:
+  std::string out_, err_;
+  pid_t pid_ = -1;
+};
+
+template <class F>
+bool wait_until(F done, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
 
 TEST(BridgeCommand, ThroughLibtraciToASumoServerWritesTheReplayFiles) {
   ScratchDir dir;
@@ -284,6 +349,88 @@ TEST(BridgeCommand, ThroughLibtraciToASumoServerWritesTheReplayFiles) {
   EXPECT_EQ(from_links, from_samples);
   EXPECT_TRUE(fs::is_regular_file(out + "/stations.csv"));
   EXPECT_TRUE(fs::is_regular_file(out + "/fleet.json"));
+}
+
+// The server killed mid-run. These bound failures only (a hang, a server that never starts):
+// the bridge reports progress once per wall second, and notices a dead server at its next call.
+constexpr auto kProgressTimeout = std::chrono::milliseconds(60000);
+constexpr auto kExitTimeout = std::chrono::milliseconds(30000);
+// Paced at 10 simulated seconds per wall second: the 60 s scenario lasts 6 s, the first progress
+// line (after one wall second) comes near t = 10 s, well inside it.
+constexpr double kKillRealtime = 10.0;
+constexpr int kExitSumoFailed = 3;
+
+TEST(BridgeCommand, ASumoServerKilledMidRunEndsTheBridgeWithAnErrorAndCompleteFiles) {
+  ScratchDir dir;
+  const int port = free_tcp_port();
+  SumoServer server(std::string(V2VLP_SCENARIOS_DIR) + "/highway/highway.sumocfg", port);
+  ASSERT_TRUE(server.started());
+  const std::string where = "127.0.0.1:" + std::to_string(port);
+  const std::string out = dir.path + "/replay";
+  RunningCli bridge({"bridge", "--traci", where, "--connect-retries", std::to_string(kConnectRetries), "--csv-out",
+                     out, "--no-dds", "--realtime", std::to_string(kKillRealtime)},
+                    dir.path);
+  ASSERT_TRUE(bridge.started());
+  ASSERT_TRUE(wait_until([&] { return bridge.err().find(" s simulated") != std::string::npos; }, kProgressTimeout))
+      << bridge.err();
+  server.kill_now();
+  const auto status = bridge.wait_for(kExitTimeout);
+  ASSERT_TRUE(status.has_value()) << "the bridge still runs after its server died:\n" << bridge.err();
+  const std::string err = bridge.err();
+  ASSERT_TRUE(WIFEXITED(*status)) << "ended by signal " << WTERMSIG(*status) << " (a crash or an abort):\n" << err;
+  EXPECT_EQ(WEXITSTATUS(*status), kExitSumoFailed) << err;
+  // A clear error naming what failed, where and when; then what was written.
+  EXPECT_NE(err.find("error: libtraci: lost the connection to the SUMO server at " + where), std::string::npos) << err;
+  EXPECT_NE(err.find("at simulation time "), std::string::npos) << err;
+  const std::string stopped = "stopped by the SUMO failure at t = ";
+  const auto at = err.find(stopped);
+  ASSERT_NE(at, std::string::npos) << err;
+  const double failed_at = std::stod(err.substr(at + stopped.size()));
+  EXPECT_NE(err.find("complete up to the failure"), std::string::npos) << err;
+  EXPECT_GT(failed_at, 0.0);
+  EXPECT_LT(failed_at, 60.0) << "killed mid-run, before the scenario's end";
+
+  // Every file in place (nothing left under a staging name), each with its header and only
+  // whole rows: as many fields as the header, the last line ended.
+  ASSERT_TRUE(fs::is_directory(out)) << err;
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().rfind(".partial", 0), std::string::npos) << e.path();
+  const std::map<std::string, std::vector<std::string>> headers = {
+      {"beacons.csv", {"time_s", "station_id", "heading_deg", "disp_forward_m", "disp_left_m", "heading_std_deg",
+                       "disp_std_m"}},
+      {"photodiode.csv", {"time_s", "rx_station_id", "detector_id", "tx_station_id", "led_id", "rss_w"}},
+      {"truth.csv", {"time_s", "station_id", "east_m", "north_m", "heading_deg"}},
+      {"gnss.csv", {"time_s", "station_id", "east_m", "north_m"}},
+      {"links.csv", {"time_s", "ego_station_id", "neighbour_station_id"}},
+      {"stations.csv", {"station_id", "sumo_id", "vehicle_type", "vehicle_class", "appeared_s", "disappeared_s"}}};
+  std::map<std::string, Table> tables;
+  for (const auto& [name, header] : headers) {
+    SCOPED_TRACE(name);
+    const std::string text = slurp(out + "/" + name);
+    ASSERT_FALSE(text.empty());
+    EXPECT_EQ(text.back(), '\n') << "the last row is cut";
+    const Table t = parse_table(text);
+    EXPECT_EQ(t.header, header);
+    for (std::size_t i = 0; i < t.rows.size(); ++i) ASSERT_EQ(t.rows[i].size(), header.size()) << "row " << i;
+    tables[name] = t;
+  }
+  EXPECT_TRUE(fs::is_regular_file(out + "/fleet.json"));
+  const Table& truth = tables["truth.csv"];
+  ASSERT_FALSE(truth.rows.empty());
+  ASSERT_FALSE(tables["photodiode.csv"].rows.empty());
+  // The files end with the last whole step: truth up to the failure time, and at that time one
+  // row for each vehicle on the network then (stations.csv: appeared, not yet gone).
+  double last = 0.0;
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) last = std::max(last, truth.number(i, "time_s"));
+  EXPECT_NEAR(last, failed_at, kStepS / 2);
+  std::size_t at_last = 0;
+  for (std::size_t i = 0; i < truth.rows.size(); ++i) at_last += std::abs(truth.number(i, "time_s") - last) < kStepS / 2;
+  const Table& stations = tables["stations.csv"];
+  std::size_t present = 0;
+  for (std::size_t i = 0; i < stations.rows.size(); ++i)
+    present += stations.number(i, "appeared_s") <= last + kStepS / 2 && stations.at(i, "disappeared_s").empty();
+  EXPECT_GT(present, 0u);
+  EXPECT_EQ(at_last, present) << "the last step's truth is incomplete";
 }
 
 TEST(BridgeCommand, MissingScenarioFailsWithStatusTwoAndWritesNothing) {
