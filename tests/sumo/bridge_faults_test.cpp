@@ -68,7 +68,7 @@ struct Recorder : BridgeSink {
   std::map<std::uint32_t, std::vector<Beacon>> beacons;
   void on_vehicle_appeared(const VehicleAppeared& e) override { sumo_ids[e.station_id] = e.description.sumo_id; }
   void on_vehicle_disappeared(const VehicleDisappeared& e) override {
-    (e.reason == DisappearReason::arrived ? arrived_s : vanished_s)[e.station_id] = e.time_s;
+    (e.reason == DisappearReason::arrived ? arrived_s : vanished_s).emplace(e.station_id, e.time_s);  // the first
   }
   void on_beacon(const Beacon& b) override { beacons[b.station_id].push_back(b); }
   void on_ground_truth(const GroundTruth& g) override { truth[g.station_id].push_back({g.time_s, g.pose}); }
