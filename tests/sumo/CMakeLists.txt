@@ -32,5 +32,5 @@ if(V2VLP_WITH_DDS AND TARGET v2vlp::participants)
     V2VLP_TEST_PROFILES="${PROJECT_BINARY_DIR}/qos/v2vlp_profiles.xml"
     V2VLP_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}"
     V2VLP_FASTDDS_ASAN_WORKAROUND=1)
-  gtest_discover_tests(v2vlp_sumo_faults_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 10)
+  gtest_discover_tests(v2vlp_sumo_faults_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 COST 35)
 endif()

@@ -302,7 +302,9 @@ TEST(BridgeFaults, TeleportedCarsRestartTheirWindowsAndArrivedCarsGetNoMorePoses
   // comes after it left: none of a later time, none published later than the matcher's history.
   const double history_s = options.matcher.history_s;
   std::size_t arrived_in_windows = 0;
-  for (const auto& [station, left_s] : rec.arrived_s) {
+  for (const auto& arrival : rec.arrived_s) {
+    const std::uint32_t station = arrival.first;  // named copies: lambdas cannot capture bindings (C++17)
+    const double left_s = arrival.second;
     const std::string& name = rec.sumo_ids[station];
     const bool in_window = std::any_of(fits.begin(), fits.end(), [&](const Fit& f) {
       return f.neighbour == station && f.reference_s > left_s - options.window.window_s;
