@@ -11,6 +11,7 @@ add_library(v2vlp_participants
   src/wire.cpp
   src/topics.cpp
   src/rx_station_filter.cpp
+  src/beacon_station_filter.cpp
   src/profiles.cpp
   src/publishers.cpp
   src/subscribers.cpp

@@ -126,6 +126,16 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
       if (!filtered_) throw std::runtime_error("create content filtered topic " + name);
       sample_topic = filtered_;
     }
+    dds::TopicDescription* beacon_topic = &topics_->beacon();
+    if (options.filter_beacons_by_light) {
+      beacon_filter_ = std::make_unique<BeaconStationFilter>(participant, station_id_, options.beacon_filter);
+      const std::string name = std::string(kBeaconTopic) + "/seen" + std::to_string(station_id_) + "#" +
+                               std::to_string(filter_counter.fetch_add(1));
+      beacon_filtered_ = participant.create_contentfilteredtopic(name, &topics_->beacon(), kBeaconStationFilterExpression,
+                                                                 {}, beacon_filter_->class_name().c_str());
+      if (!beacon_filtered_) throw std::runtime_error("create content filtered topic " + name);
+      beacon_topic = beacon_filtered_;
+    }
     const std::string what_sample =
         std::string("create data reader ") + kPhotodiodeTopic + " (profile " + options.photodiode_reader_profile + ")";
     const std::string what_beacon =
@@ -133,7 +143,7 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
     const auto sample_qos = reader_qos(*subscriber_, options.photodiode_reader_profile, what_sample);
     const auto beacon_qos = reader_qos(*subscriber_, options.beacon_reader_profile, what_beacon);
     // Beacons first: samples are matched against them.
-    beacon_reader_ = subscriber_->create_datareader(&topics_->beacon(), beacon_qos, beacon_listener_.get());
+    beacon_reader_ = subscriber_->create_datareader(beacon_topic, beacon_qos, beacon_listener_.get());
     if (!beacon_reader_) throw std::runtime_error(what_beacon);
     sample_reader_ = subscriber_->create_datareader(sample_topic, sample_qos, sample_listener_.get());
     if (!sample_reader_) throw std::runtime_error(what_sample);
@@ -154,6 +164,9 @@ void LocalizationService::release() noexcept {
   }
   if (filtered_) participant_.delete_contentfilteredtopic(filtered_);
   filtered_ = nullptr;
+  if (beacon_filtered_) participant_.delete_contentfilteredtopic(beacon_filtered_);
+  beacon_filtered_ = nullptr;
+  beacon_filter_.reset();
   if (subscriber_) participant_.delete_subscriber(subscriber_);
   subscriber_ = nullptr;
   pose_writer_.reset();
@@ -195,6 +208,8 @@ void LocalizationService::handle_beacon(const BeaconData& beacon) {
 
 void LocalizationService::handle_sample(const PhotodiodeData& sample) {
   std::lock_guard<std::mutex> lock(mutex_);
+  // A neighbour in sight: its beacons pass from now on (its first samples wait for them).
+  if (beacon_filter_ && sample.rx_station_id == station_id_) beacon_filter_->saw(sample.tx_station_id, sample.time_s);
   // Another vehicle's samples (an unfiltered reader) go on to the matcher, which counts them.
   if (lights_ && sample.rx_station_id == station_id_ && lights_->knows(sample.tx_station_id)) {
     if (auto fix = lights_->add(sample)) publish(*fix);

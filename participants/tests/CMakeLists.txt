@@ -10,6 +10,7 @@ add_executable(v2vlp_participants_tests
   wire_test.cpp
   service_test.cpp
   rx_station_filter_test.cpp
+  beacon_station_filter_test.cpp
   security_test.cpp
 )
 target_link_libraries(v2vlp_participants_tests PRIVATE v2vlp::participants GTest::gtest_main v2vlp::warnings)

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "v2vlp/participants/beacon_station_filter.hpp"
 #include "v2vlp/participants/estimator.hpp"
 #include "v2vlp/participants/fixed_light_tracker.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
@@ -68,6 +69,11 @@ struct LocalizationServiceOptions {
   // ("rx_station_id = <ego>", rx_station_filter.hpp), so that other vehicles' samples need not
   // reach this reader.
   bool filter_by_receiver = true;
+  // Take the beacons of this vehicle and of the neighbours whose light it saw within
+  // beacon_filter.keep_s only (BeaconStationFilter): among many vehicles, the others' beacons
+  // are most of a service's input and all of no use. false: every station's beacons.
+  bool filter_beacons_by_light = true;
+  BeaconStationFilterOptions beacon_filter;
   LogSink log = stderr_log_sink();
 };
 
@@ -118,6 +124,8 @@ class LocalizationService {
   std::unique_ptr<detail::WriterEndpoint> pose_writer_, absolute_writer_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::ContentFilteredTopic* filtered_ = nullptr;
+  std::unique_ptr<BeaconStationFilter> beacon_filter_;  // outlives beacon_filtered_
+  eprosima::fastdds::dds::ContentFilteredTopic* beacon_filtered_ = nullptr;
   std::unique_ptr<Listener> beacon_listener_, sample_listener_;
   eprosima::fastdds::dds::DataReader* beacon_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* sample_reader_ = nullptr;
