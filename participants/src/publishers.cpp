@@ -16,7 +16,8 @@ namespace dds = eprosima::fastdds::dds;
 
 namespace detail {
 
-WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, const std::string& profile)
+WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, const std::string& profile,
+                               bool filter_for_readers)
     : topics_(Topics::attach(participant)) {
   dds::Topic* topic = nullptr;
   switch (kind) {
@@ -35,6 +36,7 @@ WriterEndpoint::WriterEndpoint(dds::DomainParticipant& participant, Kind kind, c
     participant.delete_publisher(publisher_);
     throw std::runtime_error(what + ": no such data_writer profile loaded (load the v2vlp QoS profiles first)");
   }
+  if (!filter_for_readers) qos.writer_resource_limits().reader_filters_allocation.maximum = 0;
   writer_ = publisher_->create_datawriter(topic, qos);
   if (!writer_) {
     participant.delete_publisher(publisher_);
@@ -69,8 +71,9 @@ bool BeaconPublisher::dispose(std::uint32_t station_id) {
   return endpoint_.writer().dispose(&key, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown) == ReturnCode_t::RETCODE_OK;
 }
 
-PhotodiodePublisher::PhotodiodePublisher(dds::DomainParticipant& participant, const std::string& writer_profile)
-    : endpoint_(participant, detail::WriterEndpoint::Kind::photodiode, writer_profile) {}
+PhotodiodePublisher::PhotodiodePublisher(dds::DomainParticipant& participant, const std::string& writer_profile,
+                                         bool filter_for_readers)
+    : endpoint_(participant, detail::WriterEndpoint::Kind::photodiode, writer_profile, filter_for_readers) {}
 
 bool PhotodiodePublisher::publish(const PhotodiodeData& sample) {
   msg::PhotodiodeSample m = to_msg(sample);

@@ -5,7 +5,12 @@
 namespace v2vlp::sim_bridge {
 
 DdsSink::DdsSink(eprosima::fastdds::dds::DomainParticipant& participant)
-    : beacons_(participant), photodiodes_(participant), truth_(participant), stations_(participant) {}
+    // The readers filter the samples for their receiver, not this writer: with one reader per
+    // vehicle, writer-side filtering made every sample a pass over all of them (README, Scale).
+    : beacons_(participant),
+      photodiodes_(participant, participants::profile::photodiode_writer, /*filter_for_readers=*/false),
+      truth_(participant),
+      stations_(participant) {}
 
 void DdsSink::on_vehicle_appeared(const VehicleAppeared& e) {
   emitters_[e.station_id] = e.config.emitters;

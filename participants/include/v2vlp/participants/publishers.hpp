@@ -27,7 +27,10 @@ namespace detail {
 class WriterEndpoint {
  public:
   enum class Kind { beacon, photodiode, relative_pose, ground_truth, station_info, absolute_pose };
-  WriterEndpoint(eprosima::fastdds::dds::DomainParticipant& participant, Kind kind, const std::string& profile);
+  // filter_for_readers = false: no writer-side content filtering (DataWriterQos
+  // writer_resource_limits().reader_filters_allocation.maximum = 0, which has no XML form).
+  WriterEndpoint(eprosima::fastdds::dds::DomainParticipant& participant, Kind kind, const std::string& profile,
+                 bool filter_for_readers = true);
   ~WriterEndpoint();
   WriterEndpoint(const WriterEndpoint&) = delete;
   WriterEndpoint& operator=(const WriterEndpoint&) = delete;
@@ -60,8 +63,14 @@ class BeaconPublisher {
 // Photodiode readings (a sensor driver, a replay, or the simulator) on "v2vlp/photodiode".
 class PhotodiodePublisher {
  public:
+  // filter_for_readers: evaluate each reader's receiver filter (rx_station_filter.hpp) here and
+  // send a sample to its receiver's reader only (Fast DDS's writer-side filtering; the default).
+  // false: send every sample to every reader's locator and let the readers filter. A writer that
+  // serves hundreds of filtered readers (the SUMO bridge) is cheaper so: writer-side filtering
+  // costs a pass over every matched reader per sample (README, Scale).
   explicit PhotodiodePublisher(eprosima::fastdds::dds::DomainParticipant& participant,
-                               const std::string& writer_profile = profile::photodiode_writer);
+                               const std::string& writer_profile = profile::photodiode_writer,
+                               bool filter_for_readers = true);
   bool publish(const PhotodiodeData& sample);
   int matched_readers() const { return endpoint_.matched_readers(); }
 
