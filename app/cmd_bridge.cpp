@@ -1,6 +1,7 @@
 // v2vlp bridge: SUMO (embedded, or a TraCI server) -> every vehicle's beacons, photodiode
 // samples and ground truth, published over DDS and/or written as replay CSVs.
 #include <boost/program_options.hpp>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -8,11 +9,13 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "command.hpp"
 #include "dds_options.hpp"
 #include "demo_support.hpp"
 #include "options.hpp"
+#include "process_usage.hpp"
 #include "v2vlp/io/light_map.hpp"
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/topics.hpp"
@@ -63,6 +66,12 @@ int run_bridge(int argc, char** argv) {
       ("seed", po::value(&seed)->default_value(1), "seed of every random draw (SUMO's and the sensors')")
       ("realtime", po::value<double>()->default_value(0.0), "simulated seconds per wall second (0: as fast as possible)")
       ("duration", po::value<double>(), "simulated seconds to run (default: the scenario's end)")
+      ("wait-for-readers", po::value<int>()->default_value(0),
+       "before the first step, wait (up to 10 minutes) until this many readers each of beacons and of "
+       "photodiode samples have matched (e.g. one per localization service), and say how long discovery took")
+      ("warmup", po::value<double>(),
+       "simulated seconds left out of a last \"measured\" line (rates over the rest of the run, CPU "
+       "time, peak memory: scripts/scale_bench.sh)")
       ("csv-out", po::value(&csv_out), "write the replay CSVs into this directory")
       ("lights", po::value(&lights_file),
        "map of fixed lights (tunnel, garage: scenarios/tunnel/tunnel.lights.json) that the cars' roof "
@@ -144,10 +153,27 @@ int run_bridge(int argc, char** argv) {
     bridge.add_sink(*lossy);
   }
 
+  if (const int readers = vm["wait-for-readers"].as<int>(); readers > 0 && dds_sink) {
+    using clock = std::chrono::steady_clock;
+    const auto start = clock::now(), give_up = start + std::chrono::minutes(10);
+    auto matched = [&] {
+      return dds_sink->matched_beacon_readers() >= readers && dds_sink->matched_photodiode_readers() >= readers;
+    };
+    while (!matched() && !v2vlp::app::g_stop_requested && clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::cerr << "v2vlp bridge: discovery: " << dds_sink->matched_beacon_readers() << " beacon and "
+              << dds_sink->matched_photodiode_readers() << " photodiode readers matched (of " << readers << ") after "
+              << std::chrono::duration<double>(clock::now() - start).count() << " s" << std::endl;
+  }
+
   v2vlp::app::LoopOptions loop;
   loop.duration_s = duration;
   loop.realtime = realtime;
   loop.label = "v2vlp bridge: ";
+  if (vm.count("warmup")) {
+    loop.warmup_s = vm["warmup"].as<double>();
+    if (!(std::isfinite(loop.warmup_s) && loop.warmup_s >= 0.0)) throw std::invalid_argument("--warmup must be >= 0");
+  }
   const auto result = v2vlp::app::run_bridge_loop(bridge, *traffic, counts, loop);
 
   const auto& c = bridge.counters();
@@ -158,6 +184,20 @@ int run_bridge(int argc, char** argv) {
   if (lossy && (lossy->dropped_beacons() || lossy->dropped_samples()))
     std::cerr << ", " << lossy->dropped_beacons() << " beacons and " << lossy->dropped_samples() << " samples lost (--drop)";
   std::cerr << "\n";
+  if (vm.count("warmup")) {
+    // One line of key=value pairs for scripts: the counts after the warm-up and the wall time
+    // they took. Without a finished warm-up the rates are those of nothing (zero).
+    const auto& w = result.warmup_counters;
+    const bool warm = result.warmed_up;
+    const auto usage = v2vlp::app::process_usage();
+    std::cerr << "v2vlp bridge: measured from_s=" << (warm ? result.warmup_end_time_s : result.end_time_s)
+              << " sim_s=" << (warm ? result.end_time_s - result.warmup_end_time_s : 0.0)
+              << " wall_s=" << (warm ? result.wall_s - result.warmup_wall_s : 0.0)
+              << " vehicles=" << counts.vehicles() << " beacons=" << (warm ? c.beacons - w.beacons : 0)
+              << " samples=" << (warm ? c.samples - w.samples : 0) << " truths=" << (warm ? c.truths - w.truths : 0)
+              << " refused=" << (dds_sink ? dds_sink->rejected().total() : 0) << " cpu_s=" << usage.cpu_s
+              << " peak_rss_mib=" << usage.peak_rss_mib << std::endl;
+  }
   if (csv) {
     csv->finish();
     links->finish();

@@ -372,6 +372,14 @@ LoopResult run_bridge_loop(sb::Bridge& bridge, sb::TrafficSimulation& traffic, c
   auto last_print = wall_start;
   std::uint64_t samples_at_print = counts.samples();
   LoopResult result;
+  auto note_warmup = [&] {
+    if (result.warmed_up || bridge.time_s() < sim_start + options.warmup_s - kTimeEpsilonS) return;
+    result.warmed_up = true;
+    result.warmup_end_time_s = bridge.time_s();
+    result.warmup_wall_s = std::chrono::duration<double>(clock::now() - wall_start).count();
+    result.warmup_counters = bridge.counters();
+  };
+  note_warmup();
   while (bridge.time_s() < until - kTimeEpsilonS) {
     if (g_stop_requested) {
       result.interrupted = true;
@@ -381,6 +389,7 @@ LoopResult run_bridge_loop(sb::Bridge& bridge, sb::TrafficSimulation& traffic, c
     if (result.steps > 0 && traffic.min_expected_vehicles() == 0) break;
     bridge.step();
     ++result.steps;
+    note_warmup();
     if (options.realtime > 0.0) {
       const auto due = wall_start + std::chrono::duration_cast<clock::duration>(
                                         std::chrono::duration<double>((bridge.time_s() - sim_start) / options.realtime));

@@ -218,12 +218,18 @@ struct LoopOptions {
   double realtime = 0.0;    // > 0: simulated seconds per wall second; 0: as fast as possible
   double progress_interval_s = 1.0;  // wall seconds between progress lines on stderr
   std::string label;        // progress line prefix
+  double warmup_s = 0.0;    // simulated seconds before `measured_from` is taken (0: at the start)
 };
 struct LoopResult {
   double end_time_s = 0.0;
   std::uint64_t steps = 0;
   bool interrupted = false;  // stopped by a signal
   double wall_s = 0.0;
+  // At the end of the warm-up (when the run got that far): simulated time, wall seconds since
+  // the start, the bridge's counters then. What follows is the steady part of a benchmark run.
+  bool warmed_up = false;
+  double warmup_end_time_s = 0.0, warmup_wall_s = 0.0;
+  sim_bridge::BridgeCounters warmup_counters;
 };
 // Steps the bridge until the duration, the scenario's end, the end of traffic, or a stop signal.
 LoopResult run_bridge_loop(sim_bridge::Bridge& bridge, sim_bridge::TrafficSimulation& traffic,

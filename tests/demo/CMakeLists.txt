@@ -18,3 +18,13 @@ add_test(NAME v2vlp_demo_tests COMMAND v2vlp_demo_tests)
 # sanitizers. `ctest -j` starts the costliest first, so that the longest does not start last and
 # run alone on one core; without COST a fresh build tree would run this one, declared last, last.
 set_tests_properties(v2vlp_demo_tests PROPERTIES TIMEOUT 300 COST 150)
+
+# The scale benchmark (scripts/scale_bench.sh: generated scenario, `v2vlp bridge`, two
+# `v2vlp localizer --station-ids` processes) end to end at a tiny size, so that it cannot rot:
+# it must report cars, beacons, samples, truth rows, memory and samples received by the
+# services (--check). No timing is judged.
+add_test(NAME v2vlp_scale_smoke
+  COMMAND ${PROJECT_SOURCE_DIR}/scripts/scale_bench.sh --v2vlp $<TARGET_FILE:v2vlp> --vehicles 10
+          --warmup 1 --duration 2 --processes 2 --check --out ${CMAKE_CURRENT_BINARY_DIR}/scale_smoke)
+set_tests_properties(v2vlp_scale_smoke PROPERTIES TIMEOUT 180 COST 30
+  ENVIRONMENT "SUMO_HOME=${V2VLP_SUMO_HOME_DEFAULT}")

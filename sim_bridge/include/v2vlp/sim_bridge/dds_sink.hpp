@@ -30,6 +30,9 @@ class DdsSink final : public BridgeSink {
     std::uint64_t total() const { return beacons + samples + truth + stations; }
   };
   const Rejected& rejected() const { return rejected_; }
+  // Readers matched by the beacon and the photodiode writer (discovery: `v2vlp bridge --wait-for-readers`).
+  int matched_beacon_readers() const { return beacons_.matched_readers(); }
+  int matched_photodiode_readers() const { return photodiodes_.matched_readers(); }
   // Beacon as the participants library carries it (exposed for tests).
   static participants::BeaconData to_beacon_data(const Beacon& b, const std::vector<MountedEmitter>& emitters);
 
