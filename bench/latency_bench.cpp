@@ -385,8 +385,12 @@ TransportResult run_transport(Transport transport, const Rig& rig, const Options
   TransportParticipant vehicle(o.domain, transport, "v2vlp_bench_vehicle");
   TransportParticipant localizer(o.domain, transport, "v2vlp_bench_localizer");
 
-  // The localizer: the service as an application attaches it, with its default options.
-  vp::LocalizationService service(localizer.get(), rig.ego, {});
+  // The localizer: the service as an application attaches it, with its default options but for
+  // the beacon filter: the rig sends the neighbour's beacons ahead of its first sample (which
+  // that filter would drop), and with two vehicles it has nothing else to drop.
+  vp::LocalizationServiceOptions options;
+  options.filter_beacons_by_light = false;
+  vp::LocalizationService service(localizer.get(), rig.ego, options);
   SampleLink echo(localizer.get(), "v2vlp_bench/pong", vp::profile::relative_pose_writer, "v2vlp_bench/ping",
                   vp::profile::photodiode_reader,
                   [](SampleLink& self, const msg::PhotodiodeSample& s) { self.write(s); });
