@@ -10,6 +10,7 @@ add_executable(v2vlp_participants_tests
   wire_test.cpp
   service_test.cpp
   rx_station_filter_test.cpp
+  beacon_station_filter_test.cpp
   security_test.cpp
   fault_test.cpp
 )
