@@ -176,6 +176,9 @@ struct Wire {
     o.beacon_reader_profile = kReliableReader;
     o.photodiode_reader_profile = kReliableReader;
     o.log = {};  // the rejections are the point here
+    // Every beacon reaches the service, as in the pipeline without DDS that the counts are
+    // compared with; the filter of the beacons by light (BeaconStationFilter) has its own tests.
+    o.filter_beacons_by_light = false;
     return o;
   }
   bool matched() {
