@@ -29,6 +29,36 @@ extern "C" void on_record_signal(int) { g_stop = true; }
 constexpr const char* kHeader =
     "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status";
 
+// A CSV file written by whole rows: the DDS callbacks append to a pending buffer, and every flush
+// hands the file all of it in one unbuffered write. A recorder killed at any moment therefore
+// leaves whole rows (at most the last 20 ms of them missing), never half a row that a buffer
+// filled up to between two flushes.
+class RowFile {
+ public:
+  RowFile(const std::string& path, const char* header) : path_(path) {
+    out_.rdbuf()->pubsetbuf(nullptr, 0);  // before open: each write() below is one system call
+    out_.open(path);
+    if (!out_) throw std::runtime_error("cannot write " + path);
+    pending_ = std::string(header) + "\n";
+    flush();
+  }
+  void append(const std::string& row) {
+    pending_ += row;
+    pending_ += '\n';
+  }
+  void flush() {
+    if (pending_.empty()) return;
+    out_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+    pending_.clear();
+    if (!out_) throw std::runtime_error("write failed: " + path_);
+  }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  std::string pending_;
+};
+
 int run_record(int argc, char** argv) {
   std::string out_file, fixes_file;
   v2vlp::app::DdsOptions dds;
@@ -64,15 +94,9 @@ int run_record(int argc, char** argv) {
       throw std::invalid_argument("--first-sample-timeout must be > 0");
   }
 
-  std::ofstream out(out_file);
-  if (!out) throw std::runtime_error("cannot write " + out_file);
-  out << kHeader << "\n" << std::flush;
-  std::ofstream fixes_out;
-  if (!fixes_file.empty()) {
-    fixes_out.open(fixes_file);
-    if (!fixes_out) throw std::runtime_error("cannot write " + fixes_file);
-    fixes_out << v2vlp::app::kFixesCsvHeader << "\n" << std::flush;
-  }
+  RowFile out(out_file, kHeader);
+  std::optional<RowFile> fixes_out;
+  if (!fixes_file.empty()) fixes_out.emplace(fixes_file, v2vlp::app::kFixesCsvHeader);
 
   std::signal(SIGINT, on_record_signal);
   std::signal(SIGTERM, on_record_signal);
@@ -85,20 +109,21 @@ int run_record(int argc, char** argv) {
   {
     using v2vlp::io::format_double;
     vp::RelativePoseSubscription subscription(participant->get(), [&](const v2vlp::msg::RelativePose& p) {
+      const std::string row = format_double(p.time_s()) + ',' + std::to_string(p.ego_station_id()) + ',' +
+                              std::to_string(p.neighbour_station_id()) + ',' + format_double(p.x_forward_m()) +
+                              ',' + format_double(p.y_left_m()) + ',' + format_double(p.relative_heading_deg()) +
+                              ',' + format_double(p.range_m()) + ',' + p.method().to_string() + ',' + p.status().to_string();
       std::lock_guard<std::mutex> lock(mutex);
-      out << format_double(p.time_s()) << ',' << p.ego_station_id() << ',' << p.neighbour_station_id() << ','
-          << format_double(p.x_forward_m()) << ',' << format_double(p.y_left_m()) << ','
-          << format_double(p.relative_heading_deg()) << ',' << format_double(p.range_m()) << ',' << p.method()
-          << ',' << p.status() << '\n';
+      out.append(row);
       ++rows;
       last_sample = clock::now();
     });
     std::optional<vp::AbsolutePoseSubscription> fixes;
-    if (fixes_out.is_open())
+    if (fixes_out)
       fixes.emplace(participant->get(), [&](const v2vlp::msg::AbsolutePose& p) {
         const std::string row = v2vlp::app::fixes_csv_row(p);
         std::lock_guard<std::mutex> lock(mutex);
-        fixes_out << row << '\n';
+        fixes_out->append(row);
         ++fix_rows;
         last_sample = clock::now();
       });
@@ -106,7 +131,7 @@ int run_record(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       std::lock_guard<std::mutex> lock(mutex);
       out.flush();  // a killed recorder keeps what it received
-      if (fixes_out.is_open()) fixes_out.flush();
+      if (fixes_out) fixes_out->flush();
       // Until the first sample the idle time counts from the start, against its own timeout: the
       // publishers may take a while to start, and then the stream's own gaps matter.
       const double limit = rows + fix_rows == 0 ? first_timeout.value_or(0.0) : until_idle.value_or(0.0);
@@ -114,10 +139,11 @@ int run_record(int argc, char** argv) {
     }
   }
   out.flush();
+  if (fixes_out) fixes_out->flush();
   std::cerr << "v2vlp record: " << rows << " relative poses written to " << out_file;
-  if (fixes_out.is_open()) std::cerr << ", " << fix_rows << " absolute poses to " << fixes_file;
+  if (fixes_out) std::cerr << ", " << fix_rows << " absolute poses to " << fixes_file;
   std::cerr << "\n";
-  return out ? 0 : 1;
+  return 0;
 }
 
 }  // namespace

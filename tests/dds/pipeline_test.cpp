@@ -8,10 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -132,9 +135,10 @@ class PipelineTest : public ::testing::Test {
   }
   // Ends once no pose came for until_idle_s; before the first one it waits as long as the
   // vehicle waits for its readers (process start-up on a loaded machine).
-  std::unique_ptr<Process> recorder(double until_idle_s) {
-    return start("record", {"record", "--out", (dir_ / "poses.csv").string(), "--until-idle",
-                            std::to_string(until_idle_s), "--first-sample-timeout", kWaitTimeout});
+  std::unique_ptr<Process> recorder(double until_idle_s, const std::string& file = "poses.csv") {
+    return start("record_" + fs::path(file).stem().string(),
+                 {"record", "--out", (dir_ / file).string(), "--until-idle", std::to_string(until_idle_s),
+                  "--first-sample-timeout", kWaitTimeout});
   }
   std::unique_ptr<Process> localizer(int station, const std::string& tag = "") {
     return start("localizer" + std::to_string(station) + tag,
@@ -151,8 +155,8 @@ class PipelineTest : public ::testing::Test {
   // The newest log time among the poses recorded so far (the recorder flushes every 20 ms), of
   // `ego` or of any; -infinity before the first. A line still being written is skipped. What
   // the test does next then follows the replay's progress, not a guess of the wall time.
-  double newest_pose_time(std::optional<std::uint32_t> ego = std::nullopt) const {
-    std::ifstream in(dir_ / "poses.csv");
+  double newest_pose_time(std::optional<std::uint32_t> ego = std::nullopt, const std::string& file = "poses.csv") const {
+    std::ifstream in(dir_ / file);
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string text = ss.str();
@@ -170,20 +174,21 @@ class PipelineTest : public ::testing::Test {
     }
     return newest;
   }
-  bool wait_for_pose_time(double log_time_s, std::optional<std::uint32_t> ego = std::nullopt) const {
-    return test::wait_until([&] { return newest_pose_time(ego) >= log_time_s; },
+  bool wait_for_pose_time(double log_time_s, std::optional<std::uint32_t> ego = std::nullopt,
+                          const std::string& file = "poses.csv") const {
+    return test::wait_until([&] { return newest_pose_time(ego, file) >= log_time_s; },
                             std::chrono::seconds(std::stoi(kWaitTimeout)));
   }
 
-  std::vector<Row> read_poses() const {
-    std::ifstream in(dir_ / "poses.csv");
+  std::vector<Row> read_poses(const std::string& file = "poses.csv") const {
+    std::ifstream in(dir_ / file);
     std::string header;
     std::getline(in, header);
     EXPECT_EQ(header,
               "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,"
               "status");
     in.seekg(0);
-    io::CsvReader csv(in, "poses.csv");
+    io::CsvReader csv(in, file);
     std::vector<Row> rows;
     io::CsvRow r;
     while (csv.next(r)) {
@@ -315,6 +320,103 @@ TEST_F(PipelineTest, AKilledLocalizerResumesPublishingAfterARestart) {
       << "; from the log's start the first pose needs " << warm_up << " s";
   // Log 8..10 s: vehicle 2 turns (tx_rotation for vehicle 1), 10.5..11.5 s: both turn.
   EXPECT_GE(after_restart, 40);
+}
+
+// Issue 5: a recorder restarted mid-run loses only the gap. A reference recorder runs throughout;
+// the recorder under test is killed with SIGKILL at log time 5 s and started again 2 s of log time
+// later, into a new file. Each localizer's poses reach a recorder in the order it published them
+// (one RELIABLE writer per localizer), so, per ego:
+//  - the killed recorder's file holds a prefix of the reference's rows, in whole rows (it dies
+//    with at most its last 20 ms unwritten);
+//  - the restarted one's rows are a subsequence of the reference's (TRANSIENT_LOCAL: on matching
+//    it gets the writer's recent history, then every pose after);
+//  - a pose in neither lies in the gap: older than what the reference had written when the
+//    restarted recorder wrote its first row.
+// The rows are compared as text: both recorders format the same samples the same way.
+TEST_F(PipelineTest, ARecorderKilledMidRunAndRestartedLosesOnlyTheGap) {
+  constexpr double kKillAtLogS = 5.0;
+  constexpr double kDownLogS = 2.0;
+  auto reference = recorder(3.0, "reference.csv");
+  auto killed = recorder(3.0, "killed.csv");
+  auto loc1 = localizer(1);
+  auto loc2 = localizer(2);
+  auto replay = vehicle(2, {}, "1");
+  ASSERT_TRUE(wait_for_pose_time(kKillAtLogS, std::nullopt, "killed.csv")) << "no pose of log time >= 5 s";
+  killed->signal(SIGKILL);
+  EXPECT_EQ(killed->wait(), 128 + SIGKILL);
+  const double killed_at = newest_pose_time(std::nullopt, "killed.csv");
+  ASSERT_TRUE(wait_for_pose_time(killed_at + kDownLogS, std::nullopt, "reference.csv"));
+  auto restarted = recorder(3.0, "restarted.csv");
+  // Per ego (each localizer's writer is matched on its own): the log time the reference had
+  // reached when the restarted recorder's first rows of that ego were on disk.
+  std::map<std::uint32_t, double> up_at;
+  ASSERT_TRUE(test::wait_until(
+      [&] {
+        for (std::uint32_t ego : {1u, 2u})
+          if (!up_at.count(ego) && std::isfinite(newest_pose_time(ego, "restarted.csv")))
+            up_at[ego] = newest_pose_time(ego, "reference.csv");
+        return up_at.size() == 2;
+      },
+      std::chrono::seconds(std::stoi(kWaitTimeout))))
+      << "the restarted recorder wrote nothing of ego " << (up_at.count(1) ? 2 : 1);
+  ASSERT_EQ(replay->wait(), 0);
+  ASSERT_EQ(reference->wait(), 0);
+  ASSERT_EQ(restarted->wait(), 0);
+  loc1->signal(SIGTERM);
+  loc2->signal(SIGTERM);
+  EXPECT_EQ(loc1->wait(), 0);
+  EXPECT_EQ(loc2->wait(), 0);
+
+  // Every file is whole rows that parse (read_poses fails on a malformed one); the rows by ego.
+  const auto rows_by_ego = [&](const std::string& file) {
+    std::ifstream in(dir_ / file, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(!text.empty() && text.back() == '\n') << file << " ends in half a row";
+    read_poses(file);
+    std::map<std::uint32_t, std::vector<std::string>> by_ego;
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);  // header
+    while (std::getline(lines, line)) by_ego[static_cast<std::uint32_t>(std::stoul(line.substr(line.find(',') + 1)))].push_back(line);
+    return by_ego;
+  };
+  const auto ref = rows_by_ego("reference.csv");
+  auto before = rows_by_ego("killed.csv");
+  auto after = rows_by_ego("restarted.csv");
+  ASSERT_EQ(ref.size(), 2u) << "both localizers published";
+  int lost = 0, total = 0;
+  double gap_begin = std::numeric_limits<double>::infinity(), gap_end = -gap_begin;
+  for (const auto& [ego, rows] : ref) {
+    const auto& b = before[ego];
+    const auto& a = after[ego];
+    ASSERT_LE(b.size(), rows.size()) << "ego " << ego;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      ASSERT_EQ(b[i], rows[i]) << "ego " << ego << ": the killed recorder's row " << i << " is not the reference's";
+    // Walk the reference after the prefix; the restarted file's rows must come in the same order.
+    std::size_t j = 0;
+    for (std::size_t i = b.size(); i < rows.size(); ++i) {
+      if (j < a.size() && a[j] == rows[i]) {
+        ++j;
+        continue;
+      }
+      const double t = std::stod(rows[i]);
+      EXPECT_LT(t, up_at[ego]) << "ego " << ego << ": lost a pose of log time " << t << ", after the restarted recorder was up";
+      gap_begin = std::min(gap_begin, t);
+      gap_end = std::max(gap_end, t);
+      ++lost;
+    }
+    EXPECT_EQ(j, a.size()) << "ego " << ego << ": the restarted recorder has rows the reference has not, or out of order";
+    total += static_cast<int>(rows.size());
+    // The restarted recorder recorded the rest of the log: vehicle 2 turns at 8..10 s, both at 10.5..11.5 s.
+    const double up = up_at[ego];
+    EXPECT_GE(std::count_if(a.begin(), a.end(), [up](const std::string& r) { return std::stod(r) > up; }), 40)
+        << "ego " << ego;
+  }
+  std::cerr << total << " poses; killed at log time " << killed_at << ", restarted one up at " << up_at[1] << " / "
+            << up_at[2] << " (ego 1 / 2); "
+            << lost << " lost";
+  if (lost > 0) std::cerr << ", of log times " << gap_begin << " .. " << gap_end;
+  std::cerr << "\n";
 }
 
 // Issue 5: 30 % random loss of beacons and photodiode samples (independently, on the way to
