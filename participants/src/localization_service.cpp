@@ -95,6 +95,20 @@ dds::DataReaderQos reader_qos(dds::Subscriber& subscriber, const std::string& pr
 }
 
 std::atomic<unsigned> filter_counter{0};
+
+// A content-filtered view of `topic` for one service, named `topic`/`tag`#n: the name is unique
+// per service, since two services on one participant each need their own filter. Throws naming
+// the topic when Fast DDS refuses it (e.g. the filter class is not registered on the participant).
+dds::ContentFilteredTopic* create_filtered_topic(dds::DomainParticipant& participant, dds::Topic& topic,
+                                                 const std::string& tag, const char* expression,
+                                                 const std::vector<std::string>& parameters,
+                                                 const char* filter_class) {
+  const std::string name = topic.get_name() + "/" + tag + "#" + std::to_string(filter_counter.fetch_add(1));
+  dds::ContentFilteredTopic* filtered =
+      participant.create_contentfilteredtopic(name, &topic, expression, parameters, filter_class);
+  if (!filtered) throw std::runtime_error("create content filtered topic " + name);
+  return filtered;
+}
 }  // namespace
 
 LocalizationService::LocalizationService(dds::DomainParticipant& participant, const VehicleConfig& ego,
@@ -122,25 +136,21 @@ LocalizationService::LocalizationService(dds::DomainParticipant& participant, co
     beacon_listener_ = std::make_unique<Listener>(*this, Listener::Kind::beacon);
     sample_listener_ = std::make_unique<Listener>(*this, Listener::Kind::sample);
 
+    // The receiver filter's class is registered on the participant by Topics::attach, the beacon
+    // filter's (one per service: it holds the service's neighbours) by BeaconStationFilter.
     dds::TopicDescription* sample_topic = &topics_->photodiode();
     if (options.filter_by_receiver) {
-      // Unique per service: two services on one participant each need their own filter.
-      const std::string name = std::string(kPhotodiodeTopic) + "/rx" + std::to_string(station_id_) + "#" +
-                               std::to_string(filter_counter.fetch_add(1));
-      // Topics::attach registered the filter class on this participant.
-      filtered_ = participant.create_contentfilteredtopic(name, &topics_->photodiode(), kRxStationFilterExpression,
-                                                          {std::to_string(station_id_)}, kRxStationFilterClass);
-      if (!filtered_) throw std::runtime_error("create content filtered topic " + name);
+      filtered_ = create_filtered_topic(participant, topics_->photodiode(), "rx" + std::to_string(station_id_),
+                                        kRxStationFilterExpression, {std::to_string(station_id_)},
+                                        kRxStationFilterClass);
       sample_topic = filtered_;
     }
     dds::TopicDescription* beacon_topic = &topics_->beacon();
     if (options.filter_beacons_by_light) {
       beacon_filter_ = std::make_unique<BeaconStationFilter>(participant, station_id_, options.beacon_filter);
-      const std::string name = std::string(kBeaconTopic) + "/seen" + std::to_string(station_id_) + "#" +
-                               std::to_string(filter_counter.fetch_add(1));
-      beacon_filtered_ = participant.create_contentfilteredtopic(name, &topics_->beacon(), kBeaconStationFilterExpression,
-                                                                 {}, beacon_filter_->class_name().c_str());
-      if (!beacon_filtered_) throw std::runtime_error("create content filtered topic " + name);
+      beacon_filtered_ = create_filtered_topic(participant, topics_->beacon(), "seen" + std::to_string(station_id_),
+                                               kBeaconStationFilterExpression, {},
+                                               beacon_filter_->class_name().c_str());
       beacon_topic = beacon_filtered_;
     }
     const std::string what_sample =
