@@ -28,7 +28,13 @@ target_compile_options(v2vlp_warnings INTERFACE -Wall -Wextra -Wpedantic)
 add_library(v2vlp::warnings ALIAS v2vlp_warnings)
 
 if(V2VLP_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # UBSan without two checks that cost the most compile time and add little here: object-size
+  # (AddressSanitizer finds the same out-of-bounds accesses at run time) and vptr (the dynamic
+  # type of a polymorphic object at each cast and call: a quarter of a test file's compile time,
+  # gtest's fixtures being polymorphic). vptr is kept for participants/, whose content-filter
+  # factories downcast the filters they made (below).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr,object-size -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -48,6 +54,9 @@ if(V2VLP_WITH_DDS)
   add_subdirectory(idl)
   add_subdirectory(qos)
   add_subdirectory(participants)
+  if(V2VLP_SANITIZE)
+    target_compile_options(v2vlp_participants PRIVATE -fsanitize=vptr)
+  endif()
 endif()
 if(V2VLP_WITH_SUMO)  # sim_bridge needs no DDS; its DDS publisher is conditional on V2VLP_WITH_DDS
   add_subdirectory(sim_bridge)

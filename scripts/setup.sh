@@ -35,5 +35,9 @@ fi
 export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
 
 jobs="$(nproc 2>/dev/null || echo 2)"
-cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-RelWithDebInfo}" "$@" >&2
+# RelWithDebInfo with line tables only (-g1): backtraces, sanitizer reports and profilers still
+# name file and line, and the build takes a quarter less time than with full debug information
+# (-g, for a debugger's variables: pass -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG").
+cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-RelWithDebInfo}" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "$@" >&2
 cmake --build "$build_dir" -j "$jobs" >&2
