@@ -111,15 +111,19 @@ void BM_WindowTrackSliding(benchmark::State& state) {
   }
   std::size_t i = 1;
   int tracked = 0, updates = 0;
+  long linearisations = 0;
   for (auto _ : state) {
     const auto r = est.update(ws[i]->p, carried[i]);
     tracked += r.tracked ? 1 : 0;
+    linearisations += r.evaluations;
     ++updates;
     benchmark::DoNotOptimize(r);
     i = i + 1 < ws.size() ? i + 1 : 1;
   }
   state.counters["readings"] = static_cast<double>(ws[1]->p.observations.size());
   state.counters["tracked"] = static_cast<double>(tracked) / std::max(1, updates);
+  // Evaluations of the window's normal equations per update (the tracked path: one per step).
+  state.counters["linearisations"] = static_cast<double>(linearisations) / std::max(1, updates);
 }
 BENCHMARK(BM_WindowTrackSliding)
     ->ArgsProduct({{0, 1}, {0, 1, 2}, {1, 10}})

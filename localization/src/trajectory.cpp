@@ -56,17 +56,30 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
 
   // Integrate the displacements with the smoothed headings.
   positions_.resize(n);
+  yaws_.resize(n);
   positions_[0] = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) yaws_[i] = angle_diff(yaw0_, smoothed_yaw(times_[i]));
   for (int i = 1; i < n; ++i) {
-    Pose2 prev_pose{positions_[i - 1], smoothed_yaw(times_[i - 1]) - yaw0_};
+    Pose2 prev_pose{positions_[i - 1], yaws_[i - 1]};
     positions_[i] = prev_pose.position + prev_pose.rotation() * beacons[i].displacement;
   }
+  segments_.resize(n > 1 ? n - 1 : 0);
+  for (int i = 0; i + 1 < n; ++i) {
+    Segment& seg = segments_[i];
+    const Eigen::Vector2d chord = positions_[i + 1] - positions_[i];
+    seg.length = chord.norm();
+    seg.chord_rotation = Pose2{Eigen::Vector2d::Zero(), seg.length > 0.0 ? std::atan2(chord.y(), chord.x()) : 0.0}.rotation();
+    seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
+    seg.half_sin = std::sin(0.5 * seg.dpsi);
+    seg.half_cos = std::cos(0.5 * seg.dpsi);
+  }
   ref_pose_ = integrated_pose(t_ref);
+  ref_rotation_t_ = ref_pose_.rotation().transpose();
 
   // Each displacement is rotated by the smoothed heading at the start of its segment, whose
   // derivative with respect to c_j is (t_{i-1} - t_ref)^j: the rotated displacement turns by it.
   const int nj = terms - 1;
-  position_jacobians_.assign(n, Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, nj));
+  position_jacobians_.assign(n, PositionJacobian::Zero(2, nj));
   for (int i = 1; i < n; ++i) {
     const Eigen::Vector2d step = positions_[i] - positions_[i - 1];
     const Eigen::Vector2d turned(-step.y(), step.x());
@@ -82,20 +95,24 @@ Eigen::MatrixXd LocalTrajectory::coefficient_covariance(double sigma) const {
   return sigma * sigma * unit_covariance_;
 }
 
-Eigen::Matrix<double, 2, Eigen::Dynamic> LocalTrajectory::integrated_position_jacobian(double t) const {
+std::size_t LocalTrajectory::segment_index(double t) const {
   const std::size_t n = times_.size();
-  if (n == 1) return position_jacobians_[0];
-  std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
-  i = std::clamp<std::size_t>(i, 1, n - 1) - 1;
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  return std::clamp<std::size_t>(i, 1, n - 1) - 1;
+}
+
+LocalTrajectory::PositionJacobian LocalTrajectory::integrated_position_jacobian(double t) const {
+  if (times_.size() == 1) return position_jacobians_[0];
+  const std::size_t i = segment_index(t);
   const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
   return (1.0 - f) * position_jacobians_[i] + f * position_jacobians_[i + 1];
 }
 
-Eigen::Matrix<double, 3, Eigen::Dynamic> LocalTrajectory::relative_pose_jacobian(double t) const {
+LocalTrajectory::PoseJacobian LocalTrajectory::relative_pose_jacobian(double t) const {
   const int nj = heading_terms() - 1;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> jac(3, nj);
+  PoseJacobian jac(3, nj);
   // relative position = R(-yaw_ref) (P(t) - P(t_ref)); yaw_ref does not depend on c_j, j >= 1.
-  jac.topRows<2>() = ref_pose_.rotation().transpose() * (integrated_position_jacobian(t) - ref_position_jacobian_);
+  jac.topRows<2>() = ref_rotation_t_ * (integrated_position_jacobian(t) - ref_position_jacobian_);
   const double tau = t - t_ref_;
   double p = tau;
   for (int j = 0; j < nj; ++j, p *= tau) jac(2, j) = p;
@@ -118,33 +135,34 @@ Pose2 LocalTrajectory::integrated_pose(double t) const {
     return p;
   }
   // Segment [i, i+1] containing t, or the first / last one for extrapolation.
-  std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
-  i = std::clamp<std::size_t>(i, 1, n - 1) - 1;
+  const std::size_t i = segment_index(t);
+  if (t == times_[i] || t == times_[i + 1]) {  // at a beacon (every reading of the localization service)
+    p.position = positions_[t == times_[i] ? i : i + 1];
+    return p;
+  }
   const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
   // Constant speed and yaw rate over the segment: the centre moves on a circular arc that turns
   // by the heading change dpsi and ends at the measured displacement (the chord). In the chord's
   // frame the point at fraction f is L / (2 sin(dpsi/2)) (sin(dpsi (f - 1/2)) + sin(dpsi/2),
   // cos(dpsi/2) - cos(dpsi (f - 1/2))); a straight segment is its dpsi -> 0 limit.
-  const Eigen::Vector2d chord = positions_[i + 1] - positions_[i];
-  const double len = chord.norm();
-  const double dpsi = angle_diff(smoothed_yaw(times_[i]), smoothed_yaw(times_[i + 1]));
+  const Segment& seg = segments_[i];
+  const double len = seg.length, dpsi = seg.dpsi;
   Eigen::Vector2d local;
   if (std::abs(dpsi) < 1e-6) {
     local = Eigen::Vector2d(len * f, 0.5 * len * dpsi * f * (1.0 - f));  // second-order series
   } else {
-    const double g = len / (2.0 * std::sin(0.5 * dpsi));
+    const double g = len / (2.0 * seg.half_sin);
     const double u = dpsi * (f - 0.5);
-    local = Eigen::Vector2d(g * (std::sin(u) + std::sin(0.5 * dpsi)), g * (std::cos(0.5 * dpsi) - std::cos(u)));
+    local = Eigen::Vector2d(g * (std::sin(u) + seg.half_sin), g * (seg.half_cos - std::cos(u)));
   }
-  const double chord_dir = len > 0.0 ? std::atan2(chord.y(), chord.x()) : 0.0;
-  p.position = positions_[i] + Pose2{Eigen::Vector2d::Zero(), chord_dir}.rotation() * local;
+  p.position = positions_[i] + seg.chord_rotation * local;
   return p;
 }
 
 Pose2 LocalTrajectory::relative_pose(double t) const {
   const Pose2 p = integrated_pose(t);
   Pose2 r;
-  r.position = ref_pose_.to_body(p.position);
+  r.position = ref_rotation_t_ * (p.position - ref_pose_.position);
   r.yaw = wrap_pi(p.yaw - ref_pose_.yaw);
   return r;
 }

@@ -29,29 +29,45 @@ struct WindowEstimator::Prepared {
   static constexpr int kMaxNuisance = 3;  // heading polynomial of degree <= 3: c_1..c_3 per vehicle
   static constexpr int kMaxOdometryModes = 4;
   static constexpr int kMaxDim = 3 + 2 * kMaxNuisance + 2 * kMaxOdometryModes;
-  struct Row {
-    Eigen::Vector2d led_in_nb_ref;  // LED position in the neighbour's reference-time body frame
-    double led_yaw_in_nb_ref;       // LED boresight yaw in that frame
+  // The ego's and the neighbour's motion at one reading instant t_k, shared by its readings.
+  struct Instant {
     Eigen::Matrix2d ego_rot_t;      // R(-eps_k): ego reference frame -> ego frame at t_k
     Eigen::Vector2d ego_pos;        // ego centre at t_k in the ego reference frame
     double ego_yaw;                 // eps_k
+    // Sensitivity to the nuisance states (heading coefficients c_1.. of each vehicle): of the ego
+    // centre and yaw at t_k, and of the neighbour's centre and yaw in its reference-time frame.
+    Eigen::Matrix<double, 2, kMaxNuisance> ego_pos_jac;
+    Eigen::Matrix<double, 1, kMaxNuisance> ego_yaw_jac;
+    Eigen::Matrix<double, 2, kMaxNuisance> nb_pos_jac;
+    Eigen::Matrix<double, 1, kMaxNuisance> nb_yaw_jac;
+    // The odometry walk at t_k: sum over modes j of odometry_basis[j] * (state pair j), in the
+    // ego's reference axes; odometry_remainder is the variance per axis the modes leave [m^2].
+    Eigen::Matrix<double, 1, kMaxOdometryModes> odometry_basis;
+    double odometry_remainder;
+  };
+  // One reading with everything the model needs that does not depend on the unknown state.
+  struct Row {
+    int instant;                    // index into instants
+    Eigen::Vector2d led_in_nb_ref;  // LED position in the neighbour's reference-time body frame
+    double led_yaw_in_nb_ref;       // LED boresight yaw in that frame
     Eigen::Vector2d led_dir_in_nb_ref;  // unit boresight of the LED in that frame
+    Eigen::Vector2d swing;          // d LED position / d neighbour yaw (its mount turned a quarter)
     Eigen::Vector2d pd_mount;
     double pd_yaw;
     Eigen::Vector2d pd_dir;             // unit boresight of the photodiode, ego body frame
     double k, m, n, fov, cos_fov;
     double z, sigma;
     double sigma_reading;  // the receiver noise alone; sigma adds the odometry remainder to it
-    // Sensitivity to the nuisance states (heading coefficients c_1.. of each vehicle): of the ego
-    // centre and yaw at t_k, and of the LED position and boresight in the neighbour's frame.
-    Eigen::Matrix<double, 2, kMaxNuisance> ego_pos_jac;
-    Eigen::Matrix<double, 1, kMaxNuisance> ego_yaw_jac;
-    Eigen::Matrix<double, 2, kMaxNuisance> led_pos_jac;
-    Eigen::Matrix<double, 1, kMaxNuisance> led_yaw_jac;
-    // The odometry walk at t_k: sum over modes j of odometry_basis[j] * (state pair j), in the
-    // ego's reference axes; odometry_remainder is the variance per axis the modes leave [m^2].
-    Eigen::Matrix<double, 1, kMaxOdometryModes> odometry_basis;
-    double odometry_remainder;
+  };
+  std::vector<Instant> instants;
+  // An instant's motion with the nuisance states applied, at the state of one evaluation.
+  struct InstantState {
+    Eigen::Matrix2d r_eps;     // ego reference frame -> ego frame at t_k (corrected)
+    Eigen::Vector2d base;      // ego centre at t_k less the odometry walk, reference axes
+    Eigen::Matrix2d r_both;    // r_eps R(psi): the neighbour's reference frame -> ego frame at t_k
+    Eigen::Matrix2d led_turn;  // r_both R(neighbour yaw correction): LED boresights into the ego frame at t_k
+    Eigen::Vector2d nb_shift;  // the neighbour centre's correction, its reference frame
+    double nb_dyaw;            // the neighbour yaw's correction
   };
   std::vector<Row> rows;
   int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
@@ -75,6 +91,8 @@ struct WindowEstimator::Prepared {
   mutable Eigen::MatrixXd jacobian;
   mutable Eigen::VectorXd residuals;
   mutable Eigen::VectorXd huber_scale;
+  mutable std::vector<InstantState> instant_states;  // one evaluation's (StateTrig)
+  void reset();  // as default-constructed, the buffers' capacity kept
 };
 
 RelativeState carry_relative_state(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
@@ -96,10 +114,15 @@ using GradRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, Win
 using NormalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, WindowEstimator::Prepared::kMaxDim,
                                 WindowEstimator::Prepared::kMaxDim>;
 
-void symmetrise_from_lower(NormalMat& h) {
-  const Eigen::Index n = h.rows();
-  for (Eigen::Index j = 1; j < n; ++j)
-    for (Eigen::Index i = 0; i < j; ++i) h(i, j) = h(j, i);
+// J^T J of the weighted Jacobian (rows: readings, column-major) as the dot products of its
+// columns, each pair once: with a few columns and a few hundred rows this takes a third of the
+// instructions of Eigen's blocked rank update, whose packing pays off only for larger matrices.
+NormalMat gram(const Eigen::MatrixXd& jac) {
+  const Eigen::Index n = jac.cols();
+  NormalMat h(n, n);
+  for (Eigen::Index a = 0; a < n; ++a)
+    for (Eigen::Index b = 0; b <= a; ++b) h(a, b) = h(b, a) = jac.col(a).dot(jac.col(b));
+  return h;
 }
 
 Eigen::Matrix2d rot(double a) {
@@ -128,38 +151,58 @@ double head_dot(const A& a, const B& b, int offset, int n) {
   return d;
 }
 
-// The state's rotation, computed once per evaluation rather than once per reading.
+// What one evaluation shares between readings: the state's rotation, and each instant's motion
+// with the nuisance states applied (two small rotations per instant, not per reading). Fills the
+// Prepared's scratch: one StateTrig per Prepared at a time.
 struct StateTrig {
+  using Prepared = WindowEstimator::Prepared;
   StateVec x;
   Eigen::Matrix2d r_psi;
   int ne = 0, nn = 0, no = 0;
-  explicit StateTrig(const StateVec& s) : x(s), r_psi(rot(s[2])) {}  // the pose alone
-  StateTrig(const StateVec& s, const WindowEstimator::Prepared& p)
-      : x(s), r_psi(rot(s[2])), ne(p.ne), nn(p.nn), no(p.no) {}
+  const std::vector<Prepared::InstantState>* at;
+  // with_nuisance false: the pose alone (x holds x, y, heading; the nuisance states at zero).
+  StateTrig(const StateVec& s, const Prepared& p, bool with_nuisance = true)
+      : x(s), r_psi(rot(s[2])), ne(with_nuisance ? p.ne : 0), nn(with_nuisance ? p.nn : 0),
+        no(with_nuisance ? p.no : 0), at(&p.instant_states) {
+    auto& states = p.instant_states;
+    states.resize(p.instants.size());
+    const int o = 3 + ne, oo = 3 + ne + nn;
+    for (std::size_t k = 0; k < p.instants.size(); ++k) {
+      const Prepared::Instant& in = p.instants[k];
+      Prepared::InstantState& is = states[k];
+      is.base = in.ego_pos;
+      is.r_eps = in.ego_rot_t;
+      if (ne > 0) {
+        is.base += in.ego_pos_jac.leftCols(ne) * x.segment(3, ne);
+        is.r_eps = small_rot(-head_dot(in.ego_yaw_jac, x, 3, ne)) * is.r_eps;
+      }
+      for (int j = 0; j < no; ++j) is.base -= in.odometry_basis[j] * x.segment<2>(oo + 2 * j);
+      is.r_both = is.r_eps * r_psi;
+      if (nn > 0) {
+        is.nb_dyaw = head_dot(in.nb_yaw_jac, x, o, nn);
+        is.nb_shift = in.nb_pos_jac.leftCols(nn) * x.segment(o, nn);
+        is.led_turn = is.r_both * small_rot(is.nb_dyaw);
+      } else {
+        is.nb_dyaw = 0.0;
+        is.nb_shift.setZero();
+        is.led_turn = is.r_both;
+      }
+    }
+  }
 };
 
 // Predicted reading of one row at a state, and optionally its gradient. Angles are handled as
 // dot and cross products (cos and sin of phi and theta) so that a reading costs one pow and no
-// other transcendental (and a sincos per vehicle with nuisance states). Outside the admissible
-// angles the model gives the noise offset N and a zero gradient.
-double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st, GradRow* grad) {
-  Eigen::Matrix2d r_eps = r.ego_rot_t;
-  Eigen::Vector2d ego_pos = r.ego_pos, led_pos = r.led_in_nb_ref, led_dir_nb = r.led_dir_in_nb_ref;
-  if (st.ne > 0) {
-    for (int j = 0; j < st.ne; ++j) ego_pos += r.ego_pos_jac.col(j) * st.x[3 + j];
-    r_eps = small_rot(-head_dot(r.ego_yaw_jac, st.x, 3, st.ne)) * r_eps;
-  }
-  if (st.nn > 0) {
-    const int o = 3 + st.ne;
-    for (int j = 0; j < st.nn; ++j) led_pos += r.led_pos_jac.col(j) * st.x[o + j];
-    led_dir_nb = small_rot(head_dot(r.led_yaw_jac, st.x, o, st.nn)) * led_dir_nb;
-  }
+// other transcendental. Outside the admissible angles the model gives the noise offset N and a
+// zero gradient.
+double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r, const StateTrig& st,
+                   GradRow* grad) {
+  const auto& is = (*st.at)[static_cast<std::size_t>(r.instant)];
+  const Eigen::Vector2d led_pos = r.led_in_nb_ref + is.nb_shift + r.swing * is.nb_dyaw;
   const Eigen::Vector2d led_rot = st.r_psi * led_pos;
-  Eigen::Vector2d u = st.x.head<2>() + led_rot - ego_pos;  // ego centre at t_k -> LED, reference axes
-  const int oo = 3 + st.ne + st.nn;
-  for (int j = 0; j < st.no; ++j) u += r.odometry_basis[j] * st.x.segment<2>(oo + 2 * j);
-  const Eigen::Vector2d v = r_eps * u - r.pd_mount;               // PD -> LED at t_k
-  const Eigen::Vector2d led_dir = r_eps * (st.r_psi * led_dir_nb);
+  const Eigen::Vector2d u = st.x.head<2>() + led_rot - is.base;  // ego centre at t_k -> LED, reference axes
+  const Eigen::Vector2d v = is.r_eps * u - r.pd_mount;            // PD -> LED at t_k
+  const Eigen::Vector2d led_dir = is.led_turn * r.led_dir_in_nb_ref;
   const double d2 = v.squaredNorm();
   const double d = std::sqrt(d2);
   // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v.
@@ -172,24 +215,32 @@ double predict_row(const WindowEstimator::Prepared::Row& r, const StateTrig& st,
   const double q = r.k * std::pow(c_ph, r.m) * c_th / d2;
   if (grad) {
     grad->resize(st.x.size());
+    const auto& in = p.instants[static_cast<std::size_t>(r.instant)];
     // d ln q / d bearing = -m tan(phi) - tan(theta); d ln q / d led_yaw = m tan(phi);
     // d ln q / d v (through the range) = -2 v / d^2; d bearing / d v = (-v_y, v_x) / d^2.
     const double tp = s_ph / c_ph, tt = s_th / c_th;
     const Eigen::Vector2d dbearing(-v.y() / d2, v.x() / d2);
     const Eigen::RowVector2d dq_dv = q * ((-r.m * tp - tt) * dbearing - 2.0 * v / d2).transpose();
     const double dq_dled_yaw = q * r.m * tp;  // the LED's boresight in the ego frame at t_k
-    grad->head<2>() = dq_dv * r_eps;
-    (*grad)[2] = dq_dv * (r_eps * perp(led_rot)) + dq_dled_yaw;
+    const Eigen::RowVector2d dq_du = dq_dv * is.r_eps;
+    grad->head<2>() = dq_du;
+    (*grad)[2] = dq_dv * (is.r_eps * perp(led_rot)) + dq_dled_yaw;
     // Ego nuisance: moves the ego centre and turns the ego frame at t_k (d R(-eps) u / d eps = -J R(-eps) u).
-    const Eigen::Vector2d turned = -perp(r_eps * u);
-    for (int j = 0; j < st.ne; ++j)
-      (*grad)[3 + j] = dq_dv * (turned * r.ego_yaw_jac[j] - r_eps * r.ego_pos_jac.col(j)) - dq_dled_yaw * r.ego_yaw_jac[j];
-    // Neighbour nuisance: moves the LED and turns its boresight in the neighbour's frame.
-    const Eigen::Matrix2d r_both = r_eps * st.r_psi;
-    for (int j = 0; j < st.nn; ++j)
-      (*grad)[3 + st.ne + j] = dq_dv * (r_both * r.led_pos_jac.col(j)) + dq_dled_yaw * r.led_yaw_jac[j];
+    if (st.ne > 0) {
+      const double turn = -dq_dv.dot(perp(is.r_eps * u)) - dq_dled_yaw;
+      for (int j = 0; j < st.ne; ++j) (*grad)[3 + j] = turn * in.ego_yaw_jac[j] - dq_du.dot(in.ego_pos_jac.col(j));
+    }
+    // Neighbour nuisance: moves and turns its centre, which moves the LED (with its mount's swing)
+    // and turns its boresight.
+    if (st.nn > 0) {
+      const Eigen::RowVector2d dq_dled = dq_dv * is.r_both;
+      const double turn = dq_dled.dot(r.swing) + dq_dled_yaw;
+      for (int j = 0; j < st.nn; ++j)
+        (*grad)[3 + st.ne + j] = dq_dled.dot(in.nb_pos_jac.col(j)) + turn * in.nb_yaw_jac[j];
+    }
     // Odometry modes: shift u like the position does.
-    for (int j = 0; j < st.no; ++j) grad->segment<2>(oo + 2 * j) = grad->head<2>() * r.odometry_basis[j];
+    const int oo = 3 + st.ne + st.nn;
+    for (int j = 0; j < st.no; ++j) grad->segment<2>(oo + 2 * j) = dq_du * in.odometry_basis[j];
   }
   return q + r.n;
 }
@@ -228,12 +279,12 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
   int operator()(const InputType& xd, ValueType& f) const {
     const StateVec x = xd;
-    const StateTrig st(x);
+    const StateTrig st(x, p, false);
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double s;
-      robust((predict_row(r, st, nullptr) - r.z) / r.sigma, huber, &f[i], &s);
+      robust((predict_row(p, r, st, nullptr) - r.z) / r.sigma, huber, &f[i], &s);
     }
     if (p.has_prior) f[nr] = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
     return 0;
@@ -241,13 +292,13 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
   int df(const InputType& xd, JacobianType& j) const {
     const StateVec x = xd;
-    const StateTrig st(x);
+    const StateTrig st(x, p, false);
     GradRow g;
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double out, s;
-      robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &out, &s);
+      robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &out, &s);
       j.row(i) = g * (s / r.sigma);
     }
     if (p.has_prior) j.row(nr) << 0.0, 0.0, 1.0 / p.prior_sigma;
@@ -261,7 +312,7 @@ double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double
   double c = 0.0;
   for (const auto& r : p.rows) {
     double out, s;
-    robust((predict_row(r, st, nullptr) - r.z) / r.sigma, huber, &out, &s);
+    robust((predict_row(p, r, st, nullptr) - r.z) / r.sigma, huber, &out, &s);
     c += out * out;
   }
   if (p.prior_rows() > 0) c += prior_residuals(p, x).squaredNorm();
@@ -300,13 +351,11 @@ void linearise(const WindowEstimator::Prepared& p, const StateVec& x, double hub
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto& r = p.rows[static_cast<std::size_t>(i)];
     double s;
-    robust((predict_row(r, st, &g) - r.z) / r.sigma, huber, &res[i], &s);
+    robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &res[i], &s);
     c += res[i] * res[i];
     jac.row(i) = g * (s / r.sigma);
   }
-  out->h.setZero(n, n);
-  out->h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
-  symmetrise_from_lower(out->h);
+  out->h = gram(jac);
   out->b.noalias() = jac.transpose() * res;
   c += add_prior(p, x, &out->h, &out->b);
   out->cost = c;
@@ -370,13 +419,10 @@ NormalMat information(const WindowEstimator::Prepared& p, const StateVec& x) {
   const StateTrig st(x, p);
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto& r = p.rows[static_cast<std::size_t>(i)];
-    predict_row(r, st, &g);
+    predict_row(p, r, st, &g);
     jac.row(i) = g / r.sigma;
   }
-  NormalMat h = NormalMat::Zero(n, n);
-  h.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
-  symmetrise_from_lower(h);
-  return h;
+  return gram(jac);
 }
 
 NormalMat with_prior(const WindowEstimator::Prepared& p, NormalMat h) {
@@ -410,9 +456,10 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
   GradRow g;
   for (Eigen::Index i = 0; i < m; ++i) {
     auto& r = p.rows[static_cast<std::size_t>(i)];
-    const double predicted = predict_row(r, st, &g);
-    if (r.odometry_remainder > 0.0) {
-      r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + r.odometry_remainder * g.head<2>().squaredNorm());
+    const double predicted = predict_row(p, r, st, &g);
+    const double remainder = p.instants[static_cast<std::size_t>(r.instant)].odometry_remainder;
+    if (remainder > 0.0) {
+      r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
       log_det += 2.0 * std::log(r.sigma / r.sigma_reading);
     }
     const double e = (predicted - r.z) / r.sigma;
@@ -423,9 +470,7 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
     jac.row(i) = g / r.sigma;
     res[i] = scale[i] * rr;  // d(rr)/dx = scale de/dx: the robust gradient is J^T (scale rr)
   }
-  out->information.setZero(n, n);
-  out->information.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
-  symmetrise_from_lower(out->information);
+  out->information = gram(jac);
   out->h = out->information;
   if (robust_rows) {
     for (Eigen::Index i = 0; i < m; ++i)
@@ -584,9 +629,10 @@ void add_odometry_remainder(WindowEstimator::Prepared* p, const StateVec& x) {
   const StateTrig st(x, *p);
   GradRow g;
   for (auto& r : p->rows) {
-    if (!(r.odometry_remainder > 0.0)) continue;
-    predict_row(r, st, &g);
-    r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + r.odometry_remainder * g.head<2>().squaredNorm());
+    const double remainder = p->instants[static_cast<std::size_t>(r.instant)].odometry_remainder;
+    if (!(remainder > 0.0)) continue;
+    predict_row(*p, r, st, &g);
+    r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
   }
 }
 
@@ -634,7 +680,8 @@ WindowEstimator::WindowEstimator(const VehicleConfig& ego, const ShotThermalPara
     d.detector.validate();
     if (find_detector(d.detector_id))
       throw std::invalid_argument("WindowEstimator: duplicate detector_id " + std::to_string(d.detector_id));
-    detectors_.push_back(DetectorModel{d, ShotThermalNoise(noise, d.detector.area_m2)});
+    detectors_.push_back(DetectorModel{d, ShotThermalNoise(noise, d.detector.area_m2),
+                                       Eigen::Vector2d(std::cos(d.boresight_rad), std::sin(d.boresight_rad))});
   }
 }
 
@@ -644,11 +691,33 @@ const WindowEstimator::DetectorModel* WindowEstimator::find_detector(std::uint32
   return nullptr;
 }
 
-WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem, std::string* why_empty) const {
-  Prepared p;
+// A thread's Prepared for update() and estimate(), refilled by each call: its buffers keep their
+// capacity, so a tracker's window update allocates nothing once warm (freeing and re-growing a
+// hundred kilobytes per call cost page faults, an eighth of the update's time).
+WindowEstimator::Prepared& WindowEstimator::scratch() {
+  thread_local Prepared p;
+  return p;
+}
+
+void WindowEstimator::Prepared::reset() {
+  Prepared fresh;
+  fresh.rows = std::move(rows);
+  fresh.instants = std::move(instants);
+  fresh.instant_states = std::move(instant_states);
+  fresh.jacobian = std::move(jacobian);
+  fresh.residuals = std::move(residuals);
+  fresh.huber_scale = std::move(huber_scale);
+  fresh.rows.clear();
+  fresh.instants.clear();
+  fresh.instant_states.clear();
+  *this = std::move(fresh);
+}
+
+void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty) const {
+  p.reset();
   if (!problem.neighbour || !problem.ego_motion || !problem.neighbour_motion) {
     *why_empty = "window problem without neighbour configuration or motion";
-    return p;
+    return;
   }
   int unknown = 0, saturated = 0, bad = 0, invalid_emitter = 0;
   // Readings of one instant share both vehicles' poses, and readings of one (LED, detector)
@@ -656,19 +725,21 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
   struct PairConstants {
     std::uint32_t led, det;
     double k, m, n, fov, cos_fov;
+    Eigen::Vector2d led_dir;  // the LED's boresight in the neighbour's body frame
   };
   std::vector<PairConstants> pairs;
   double pose_time = std::numeric_limits<double>::quiet_NaN();
-  Pose2 nb, eg;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> eg_jac, nb_jac;
+  Pose2 nb;
+  Eigen::Matrix2d nb_rot = Eigen::Matrix2d::Identity();
   const bool white = std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0;
   if (white) {
     p.ne = std::min(Prepared::kMaxNuisance, problem.ego_motion->heading_terms() - 1);
     p.nn = std::min(Prepared::kMaxNuisance, problem.neighbour_motion->heading_terms() - 1);
   }
   p.rows.reserve(problem.observations.size());
-  std::vector<double> row_times;
-  row_times.reserve(problem.observations.size());
+  p.instants.reserve(problem.observations.size());
+  std::vector<double> instant_times;
+  instant_times.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
     const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
@@ -696,26 +767,53 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
         continue;
       }
       pairs.push_back({o.led_id, o.detector_id, ch->k(), ch->lambertian_order(), ch->noise_w(), ch->fov_rad(),
-                       std::cos(ch->fov_rad())});
+                       std::cos(ch->fov_rad()),
+                       Eigen::Vector2d(std::cos(led->boresight_rad), std::sin(led->boresight_rad))});
       pc = pairs.end() - 1;
     }
-    if (!(o.time_s == pose_time)) {
+    if (p.instants.empty() || !(o.time_s == pose_time)) {
       pose_time = o.time_s;
       nb = problem.neighbour_motion->relative_pose(o.time_s);
-      eg = problem.ego_motion->relative_pose(o.time_s);
-      if (p.ne > 0) eg_jac = problem.ego_motion->relative_pose_jacobian(o.time_s);
-      if (p.nn > 0) nb_jac = problem.neighbour_motion->relative_pose_jacobian(o.time_s);
+      nb_rot = nb.rotation();
+      const Pose2 eg = problem.ego_motion->relative_pose(o.time_s);
+      Prepared::Instant in;
+      in.ego_rot_t = rot(-eg.yaw);
+      in.ego_pos = eg.position;
+      in.ego_yaw = eg.yaw;
+      in.ego_pos_jac.setZero();
+      in.ego_yaw_jac.setZero();
+      in.nb_pos_jac.setZero();
+      in.nb_yaw_jac.setZero();
+      if (p.ne > 0) {
+        const auto eg_jac = problem.ego_motion->relative_pose_jacobian(o.time_s);
+        for (int j = 0; j < p.ne; ++j) {
+          in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
+          in.ego_yaw_jac[j] = eg_jac(2, j);
+        }
+      }
+      if (p.nn > 0) {
+        const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(o.time_s);
+        for (int j = 0; j < p.nn; ++j) {
+          in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
+          in.nb_yaw_jac[j] = nb_jac(2, j);
+        }
+      }
+      in.odometry_basis.setZero();
+      in.odometry_remainder = 0.0;
+      p.instants.push_back(in);
+      instant_times.push_back(o.time_s);
     }
     Prepared::Row r;
-    r.led_in_nb_ref = nb.to_world(led->mount);
+    r.instant = static_cast<int>(p.instants.size()) - 1;
+    // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
+    const Eigen::Vector2d mount = nb_rot * led->mount;
+    r.led_in_nb_ref = nb.position + mount;
+    r.swing = perp(mount);
     r.led_yaw_in_nb_ref = nb.yaw + led->boresight_rad;
-    r.ego_rot_t = !p.rows.empty() && row_times.back() == o.time_s ? p.rows.back().ego_rot_t : rot(-eg.yaw);
-    r.ego_pos = eg.position;
-    r.ego_yaw = eg.yaw;
-    r.led_dir_in_nb_ref = Eigen::Vector2d(std::cos(r.led_yaw_in_nb_ref), std::sin(r.led_yaw_in_nb_ref));
+    r.led_dir_in_nb_ref = nb_rot * pc->led_dir;
     r.pd_mount = det->mounted.mount;
     r.pd_yaw = det->mounted.boresight_rad;
-    r.pd_dir = Eigen::Vector2d(std::cos(r.pd_yaw), std::sin(r.pd_yaw));
+    r.pd_dir = det->boresight;
     r.k = pc->k;
     r.m = pc->m;
     r.n = pc->n;
@@ -723,50 +821,28 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     r.cos_fov = pc->cos_fov;
     r.z = o.rss_w;
     r.sigma = r.sigma_reading = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
-    r.odometry_basis.setZero();
-    r.odometry_remainder = 0.0;
-    r.ego_pos_jac.setZero();
-    r.ego_yaw_jac.setZero();
-    r.led_pos_jac.setZero();
-    r.led_yaw_jac.setZero();
-    for (int j = 0; j < p.ne; ++j) {
-      r.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
-      r.ego_yaw_jac[j] = eg_jac(2, j);
-    }
-    // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
-    const Eigen::Vector2d swing = perp(nb.rotation() * led->mount);
-    for (int j = 0; j < p.nn; ++j) {
-      r.led_pos_jac.col(j) = nb_jac.block<2, 1>(0, j) + swing * nb_jac(2, j);
-      r.led_yaw_jac[j] = nb_jac(2, j);
-    }
     p.rows.push_back(r);
-    row_times.push_back(o.time_s);
   }
   // The odometry walk, zero at t_ref and growing backwards over the window's span T: mode j is
   // sqrt(lambda_j) phi_j(s) with phi_j = sqrt(2/T) sin(w_j s / T), lambda_j = rate T^2 / w_j^2,
   // w_j = (j + 1/2) pi (the Karhunen-Loeve expansion of a Wiener process on [0, T]).
   const double rate = problem.odometry_variance_rate;
   double span = 0.0;
-  for (double t : row_times) span = std::max(span, problem.reference_time_s - t);
+  for (double t : instant_times) span = std::max(span, problem.reference_time_s - t);
   if (std::isfinite(rate) && rate > 0.0 && span > 0.0) {
     p.no = options_.odometry_modes;
     const double scale = std::sqrt(2.0 * rate * span);
-    for (std::size_t i = 0; i < p.rows.size(); ++i) {
-      auto& r = p.rows[i];
-      if (i > 0 && row_times[i] == row_times[i - 1]) {  // readings of one instant share the walk
-        r.odometry_basis = p.rows[i - 1].odometry_basis;
-        r.odometry_remainder = p.rows[i - 1].odometry_remainder;
-        continue;
-      }
-      const double s_k = std::clamp(problem.reference_time_s - row_times[i], 0.0, span);
+    for (std::size_t i = 0; i < p.instants.size(); ++i) {
+      auto& in = p.instants[i];
+      const double s_k = std::clamp(problem.reference_time_s - instant_times[i], 0.0, span);
       double modelled = 0.0;
       for (int j = 0; j < p.no; ++j) {
         const double w = (j + 0.5) * kPi;
-        r.odometry_basis[j] = scale / w * std::sin(w * s_k / span);
-        modelled += r.odometry_basis[j] * r.odometry_basis[j];
+        in.odometry_basis[j] = scale / w * std::sin(w * s_k / span);
+        modelled += in.odometry_basis[j] * in.odometry_basis[j];
       }
-      r.odometry_remainder = std::max(0.0, rate * s_k - modelled);
-      if (r.odometry_remainder > 0.0) p.odometry_remainder = true;
+      in.odometry_remainder = std::max(0.0, rate * s_k - modelled);
+      if (in.odometry_remainder > 0.0) p.odometry_remainder = true;
     }
   }
   build_prior(problem, &p);
@@ -774,7 +850,6 @@ WindowEstimator::Prepared WindowEstimator::prepare(const WindowProblem& problem,
     *why_empty = "no usable readings (" + std::to_string(unknown) + " unknown ids, " + std::to_string(saturated) +
                  " saturated, " + std::to_string(bad) + " non-finite, " + std::to_string(invalid_emitter) +
                  " of an emitter that forms no channel)";
-  return p;
 }
 
 std::vector<RelativeState> WindowEstimator::default_starts(const WindowProblem& problem, const Prepared& prep) const {
@@ -799,12 +874,13 @@ std::vector<RelativeState> WindowEstimator::default_starts(const WindowProblem& 
       for (int j = 0; j < nb; ++j) {
         const double f = nb == 1 ? 0.0 : -0.95 + 1.9 * j / (nb - 1);
         const double bearing = r->pd_yaw + f * r->fov;  // in the ego frame at t_k
-        const double led_yaw = psi + r->led_yaw_in_nb_ref - r->ego_yaw;
+        const Prepared::Instant& in = prep.instants[static_cast<std::size_t>(r->instant)];
+        const double led_yaw = psi + r->led_yaw_in_nb_ref - in.ego_yaw;
         const double phi = wrap_pi(bearing + kPi - led_yaw), theta = wrap_pi(bearing - r->pd_yaw);
         if (!(std::abs(phi) < kHalfPi)) continue;
         const double range = std::sqrt(r->k * std::pow(std::cos(phi), r->m) * std::cos(theta) / q);
         const Eigen::Vector2d led_t = r->pd_mount + range * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
-        const Eigen::Vector2d led_ref = r->ego_pos + rot(r->ego_yaw) * led_t;
+        const Eigen::Vector2d led_ref = in.ego_pos + rot(in.ego_yaw) * led_t;
         RelativeState s;
         s.heading = psi;
         s.position = led_ref - rot(psi) * r->led_in_nb_ref;
@@ -820,18 +896,20 @@ double WindowEstimator::predict(const WindowProblem& problem, const RssObservati
   WindowProblem one = problem;
   one.observations = {obs};
   std::string why;
-  const Prepared p = prepare(one, &why);
+  Prepared p;
+  prepare(one, p, &why);
   if (p.rows.empty()) return std::numeric_limits<double>::quiet_NaN();
-  return predict_row(p.rows.front(), StateTrig(state_vector(state, p.dim()), p), nullptr);
+  return predict_row(p, p.rows.front(), StateTrig(state_vector(state, p.dim()), p), nullptr);
 }
 
 Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const RelativeState& truth) const {
   std::string why;
-  Prepared p = prepare(problem, &why);
+  Prepared p;
+  prepare(problem, p, &why);
   const StateVec x = state_vector(truth, p.dim());
   // The bound uses the noise at the true reading, not at the (noisy) measured one.
   const StateTrig st(x, p);
-  for (auto& r : p.rows) r.z = predict_row(r, st, nullptr);
+  for (auto& r : p.rows) r.z = predict_row(p, r, st, nullptr);
   add_odometry_remainder(&p, x);
   const auto inv = invert_information(with_prior(p, information(p, x)));
   return inv ? Eigen::Matrix3d(inv->topLeftCorner<3, 3>())
@@ -896,7 +974,8 @@ WindowEstimator::Result WindowEstimator::update(const WindowProblem& problem, co
   std::vector<RelativeState> starts{carried.state};
   starts.insert(starts.end(), carried.alternatives.begin(), carried.alternatives.end());
   Result res;
-  Prepared prep = prepare(problem, &res.message);
+  Prepared& prep = scratch();
+  prepare(problem, prep, &res.message);
   if (prep.rows.empty()) {
     res.status = Status::no_observations;
     return res;
@@ -943,9 +1022,15 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
       if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;
     }
     // The step is applied: what it leaves is far below the fit's precision, and the chi-square
-    // and information at its start are the minimum's to within its square.
+    // and information at its start are the minimum's to within its square. Gauss-Newton contracts
+    // linearly here (by the ratio of consecutive steps, 0.02-0.07), so from the second step on
+    // what a step leaves is about step^2 / previous step: a step of 0.022 after one of 0.45
+    // leaves ~1e-3, and needs no further linearisation to show it (a third of a typical update's).
+    // Only a step below three times the tolerance is extrapolated so: the chi-square and cost at
+    // its start are then within 1e-3 of the minimum's (they exceed it by the step's square).
     x += delta;
-    converged = step <= options_.track_converged_sigmas;
+    const double tol = options_.track_converged_sigmas;
+    converged = step <= tol || (k > 0 && step <= 3.0 * tol && step * step / last_step <= tol);
     last_step = step;
   }
   if (!converged) return false;
@@ -966,7 +1051,8 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
 
 WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts_in) const {
   Result res;
-  Prepared prep = prepare(problem, &res.message);  // not const: the odometry remainder updates its noise
+  Prepared& prep = scratch();  // not const: the odometry remainder updates its noise
+  prepare(problem, prep, &res.message);
   if (prep.rows.empty()) {
     res.status = Status::no_observations;
     return res;

@@ -60,19 +60,32 @@ class LocalTrajectory {
   // relative poses unchanged): rows x, y, yaw; one column per coefficient. The yaw row is exact
   // ((t - t_ref)^j); the position rows follow the integration of the displacements, linear
   // between beacons (the arc's own dependence on the heading change is second order).
-  Eigen::Matrix<double, 3, Eigen::Dynamic> relative_pose_jacobian(double t) const;
+  // At most three columns (degree <= 3), on the stack: an estimator asks at every reading time.
+  using PoseJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3>;
+  PoseJacobian relative_pose_jacobian(double t) const;
 
  private:
+  using PositionJacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 3>;
+  // The arc joining beacons i and i+1, formed once: a query costs one sincos.
+  struct Segment {
+    Eigen::Matrix2d chord_rotation;  // chord direction (x axis along the chord)
+    double length = 0.0, dpsi = 0.0;
+    double half_sin = 0.0, half_cos = 0.0;  // sin, cos of dpsi / 2
+  };
+  std::size_t segment_index(double t) const;  // i of the segment [i, i+1] holding t (or nearest)
   Pose2 integrated_pose(double t) const;  // in the frame of the first beacon's smoothed pose
-  Eigen::Matrix<double, 2, Eigen::Dynamic> integrated_position_jacobian(double t) const;
+  PositionJacobian integrated_position_jacobian(double t) const;
   double t_ref_;
   double yaw0_ = 0.0;                       // unwrap origin
   Eigen::VectorXd coeffs_;                  // smoothed yaw - yaw0_ as a polynomial of (t - t_ref)
   std::vector<double> times_;
   std::vector<Eigen::Vector2d> positions_;  // centre positions in the frame of the first beacon
+  std::vector<double> yaws_;                // smoothed yaw - yaw0_ at each beacon
+  std::vector<Segment> segments_;           // segments_[i] joins beacons i and i+1
   Pose2 ref_pose_;                          // integrated pose at t_ref
-  std::vector<Eigen::Matrix<double, 2, Eigen::Dynamic>> position_jacobians_;  // d positions_ / d c_j, j >= 1
-  Eigen::Matrix<double, 2, Eigen::Dynamic> ref_position_jacobian_;
+  Eigen::Matrix2d ref_rotation_t_;          // its R^T: the integrated frame -> the reference frame
+  std::vector<PositionJacobian> position_jacobians_;  // d positions_ / d c_j, j >= 1
+  PositionJacobian ref_position_jacobian_;
   Eigen::MatrixXd unit_covariance_;         // (A^T A)^-1 in powers of (t - t_ref)
   double residual_rms_ = 0.0;
 };

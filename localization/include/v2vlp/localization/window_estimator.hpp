@@ -103,9 +103,11 @@ class WindowEstimator {
     int odometry_modes = 4;
     // update()'s fast path (a tracker's next window): Gauss-Newton on the full state from the
     // carried one, each step shorter than the last, at most track_max_linearisations of them.
-    // Converged when a step (applied) is below track_converged_sigmas in the window's own
-    // information metric: the steps contract by 0.02-0.07 each, so the error left is ~1e-3 of
-    // the estimate's standard deviation. A carried state far out takes more than four steps
+    // Converged when what the steps leave is below track_converged_sigmas in the window's own
+    // information metric: a step (applied) that small, or from the second step on, one below three
+    // times it whose square over the previous step is (the steps contract by 0.02-0.07 each, so
+    // that is what the applied step leaves). The error left is ~1e-3 of the estimate's standard
+    // deviation typically, at most ~1e-2. A carried state far out takes more than four steps
     // (7 % of the urban replay's updates took more); a fallback costs ~20 linearisations.
     // The carried pose must lie within track_max_step_sigmas of the first step's target (its
     // marginal metric): a window slid by 0.1 s moves it by ~9 typically and up to ~30 in the
@@ -204,9 +206,11 @@ class WindowEstimator {
   struct DetectorModel {
     MountedDetector mounted;
     ShotThermalNoise noise;
+    Eigen::Vector2d boresight;  // unit vector of mounted.boresight_rad
   };
   const DetectorModel* find_detector(std::uint32_t id) const;
-  Prepared prepare(const WindowProblem& problem, std::string* why_empty) const;
+  void prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty) const;
+  static Prepared& scratch();  // this thread's, reused by update() and estimate()
   std::vector<RelativeState> default_starts(const WindowProblem& problem, const Prepared& prep) const;
   Result search(const WindowProblem& problem, Prepared& prep, const std::vector<RelativeState>& starts, Result res) const;
   bool track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const;
