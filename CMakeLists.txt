@@ -18,6 +18,16 @@ option(V2VLP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehav
 # `v2vlp` executable and the tests that run it.
 option(V2VLP_BUILD_APP "Build the v2vlp executable and its end-to-end tests" ON)
 option(V2VLP_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
+# Unity builds: each target's sources compiled a batch at a time, so that Eigen, Fast DDS, gtest
+# and nlohmann_json are parsed and instantiated once per batch, not once per file. A full build
+# takes about a third less CPU time; editing one file recompiles its batch. scripts/setup.sh turns
+# it on (a fresh machine's and the CI's full builds). Files that must compile alone are marked
+# SKIP_UNITY_BUILD_INCLUSION beside their targets, with the reason.
+option(V2VLP_UNITY_BUILD "Compile each target's sources in batches (CMake unity build)" OFF)
+if(V2VLP_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

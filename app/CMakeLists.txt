@@ -8,6 +8,8 @@ add_executable(v2vlp main.cpp options.cpp
   cmd_study.cpp study_sim.cpp study_report.cpp
 )
 target_include_directories(v2vlp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Each subcommand's file has its own kHelp, stop flag and helpers in an anonymous namespace.
+set_target_properties(v2vlp PROPERTIES UNITY_BUILD OFF)
 target_link_libraries(v2vlp PRIVATE v2vlp::localization v2vlp::io v2vlp::evaluation Boost::program_options v2vlp::warnings)
 
 if(V2VLP_WITH_DDS)

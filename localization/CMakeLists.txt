@@ -10,6 +10,9 @@ add_library(v2vlp_localization
   src/characterization.cpp
 )
 add_library(v2vlp::localization ALIAS v2vlp_localization)
+# The longest file to compile (a minute): alone, it compiles beside the unity batch of the rest
+# instead of lengthening it, and every other target waits for this library.
+set_source_files_properties(src/window_estimator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(v2vlp_localization PROPERTIES EXPORT_NAME localization OUTPUT_NAME v2vlp_localization
   POSITION_INDEPENDENT_CODE ON)
 target_include_directories(v2vlp_localization PUBLIC

@@ -38,6 +38,8 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 # RelWithDebInfo with line tables only (-g1): backtraces, sanitizer reports and profilers still
 # name file and line, and the build takes a quarter less time than with full debug information
 # (-g, for a debugger's variables: pass -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g -DNDEBUG").
+# Unity batches (V2VLP_UNITY_BUILD, CMakeLists.txt): a full build in about a third less CPU time;
+# pass -DV2VLP_UNITY_BUILD=OFF for a tree where single files are edited and rebuilt often.
 cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-RelWithDebInfo}" \
-  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "$@" >&2
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DV2VLP_UNITY_BUILD=ON "$@" >&2
 cmake --build "$build_dir" -j "$jobs" >&2

@@ -19,6 +19,9 @@ add_library(v2vlp_sim_bridge
   src/csv_sink.cpp
 )
 add_library(v2vlp::sim_bridge ALIAS v2vlp_sim_bridge)
+# Each includes sumo_api_impl.inc for its own SUMO namespace (libsumo, libtraci): one TU each.
+set_source_files_properties(src/libsumo_simulation.cpp src/libtraci_simulation.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(v2vlp_sim_bridge PROPERTIES EXPORT_NAME sim_bridge POSITION_INDEPENDENT_CODE ON)
 target_include_directories(v2vlp_sim_bridge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

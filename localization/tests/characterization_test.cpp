@@ -25,7 +25,7 @@ namespace {
 constexpr double kNoiselessRelTol = 1e-10;
 
 // The Lambertian orders of the project's solver tests, plus non-integer ones.
-const std::vector<double> kOrders = {1.0, 1.5, 2.0, 3.0, 4.7, 11.0};
+const std::vector<double> kCharacterizedOrders = {1.0, 1.5, 2.0, 3.0, 4.7, 11.0};
 
 struct Link {
   double power_w = 1.0;
@@ -75,7 +75,7 @@ std::vector<OrderSample> sweep(const Channel& ch, const std::string& series, dou
 const std::vector<double> kSweepDeg = {0, 10, -15, 20, 30, -35, 40, 50, 60, -70};
 
 TEST(LambertianOrderFit, RecoversEveryOrderFromNoiselessSweepsAtSeveralDistances) {
-  for (double m : kOrders) {
+  for (double m : kCharacterizedOrders) {
     Link l;
     l.order = m;
     l.noise_w = 3e-7;  // a non-zero offset, so that (P - N) is exercised
@@ -287,7 +287,7 @@ std::vector<GainSample> gain_samples(const Link& l, const std::vector<double>& d
 }
 
 TEST(AreaGainFit, RecoversAreaTimesGainFromAlignedNoiselessReadings) {
-  for (double m : kOrders) {
+  for (double m : kCharacterizedOrders) {
     Link l;
     l.order = m;
     l.power_w = 2.5;                                        // P_t != 1: the seed's printed Eq. 23 drops it

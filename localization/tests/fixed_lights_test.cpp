@@ -11,7 +11,7 @@ namespace {
 
 // Noiseless: the linear system is exact for consistent ranges and LM refines to xtol 1e-10
 // relative; 1e-6 m is the project's noiseless promise.
-constexpr double kNoiselessTolM = 1e-6;
+constexpr double kNoiselessFixTolM = 1e-6;
 
 // A garage ceiling: lights every 4 m at 4 m height, each 2 W with a 60 deg semi-angle (m = 1).
 // A roof detector at 1.5 m with a 70 deg field of view sees 6.9 m around: 3 lights or more.
@@ -59,8 +59,8 @@ TEST(FixedLightLocator, NoiselessReadingsGiveTheTruthOverTheGarage) {
     const Eigen::Vector2d p(ux(rng), uy(rng));
     const auto r = loc.locate(readings_at(loc, p));
     ASSERT_EQ(r.status, FixedLightLocator::Status::ok) << r.message << " at " << p.transpose();
-    EXPECT_LE((r.position - p).norm(), kNoiselessTolM);
-    EXPECT_LE((r.linear_start - p).norm(), kNoiselessTolM) << "the linear start is exact without noise";
+    EXPECT_LE((r.position - p).norm(), kNoiselessFixTolM);
+    EXPECT_LE((r.linear_start - p).norm(), kNoiselessFixTolM) << "the linear start is exact without noise";
   }
 }
 
