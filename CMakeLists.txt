@@ -22,7 +22,8 @@ option(V2VLP_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; see s
 # and nlohmann_json are parsed and instantiated once per batch, not once per file. A full build
 # takes about a third less CPU time; editing one file recompiles its batch. scripts/setup.sh turns
 # it on (a fresh machine's and the CI's full builds). Files that must compile alone are marked
-# SKIP_UNITY_BUILD_INCLUSION beside their targets, with the reason.
+# SKIP_UNITY_BUILD_INCLUSION beside their targets, with the reason. Test files whose helpers and
+# tolerances share names keep them in a namespace named after the file, so that a batch compiles.
 option(V2VLP_UNITY_BUILD "Compile each target's sources in batches (CMake unity build)" OFF)
 if(V2VLP_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)

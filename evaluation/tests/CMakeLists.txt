@@ -10,8 +10,6 @@ add_executable(v2vlp_evaluation_tests
 )
 target_link_libraries(v2vlp_evaluation_tests PRIVATE v2vlp::evaluation v2vlp::io nlohmann_json::nlohmann_json
   GTest::gtest_main v2vlp::warnings)
-# Each file keeps its own tolerances under the same names in an anonymous namespace: one TU per file.
-set_target_properties(v2vlp_evaluation_tests PROPERTIES UNITY_BUILD OFF)
 gtest_discover_tests(v2vlp_evaluation_tests DISCOVERY_TIMEOUT 60)
 
 # `v2vlp eval` as a user runs it: the built executable as a child process (tests/cli's helper).

@@ -14,6 +14,7 @@
 #include "v2vlp/evaluation/report.hpp"
 
 namespace v2vlp::evaluation {
+namespace evaluate_test {  // the file's own names: test files share unity batches
 namespace {
 
 using test::method;
@@ -291,4 +292,5 @@ TEST(WriteReport, WritesJsonMarkdownAndPngsIntoEachRunsDirectory) {
 }
 
 }  // namespace
+}  // namespace evaluate_test
 }  // namespace v2vlp::evaluation

@@ -29,6 +29,7 @@
 #include "v2vlp/localization/angles.hpp"
 
 namespace v2vlp::evaluation {
+namespace fixed_lights_eval_test {  // the file's own names: test files share unity batches
 namespace {
 
 using test::method;
@@ -557,4 +558,5 @@ TEST(FixedLightsPlots, AddsNoFixPlotToARunWithoutFixes) {
 }
 
 }  // namespace
+}  // namespace fixed_lights_eval_test
 }  // namespace v2vlp::evaluation

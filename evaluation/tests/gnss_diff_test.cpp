@@ -14,6 +14,7 @@
 #include "v2vlp/evaluation/report.hpp"
 
 namespace v2vlp::evaluation {
+namespace gnss_diff_test {  // the file's own names: test files share unity batches
 namespace {
 
 using test::method;
@@ -166,4 +167,5 @@ TEST(GnssDiff, NeedsLinksAndRefusesASecondSourceOfTheSameMethod) {
 }
 
 }  // namespace
+}  // namespace gnss_diff_test
 }  // namespace v2vlp::evaluation

@@ -11,6 +11,7 @@
 #include "fixture.hpp"
 
 namespace v2vlp::evaluation {
+namespace inputs_test {  // the file's own names: test files share unity batches
 namespace {
 
 // A heading of 0 or 90 deg converts to yaw pi/2 or 0 up to one rounding of pi.
@@ -195,4 +196,5 @@ TEST(ReadGnss, ThrowsInputErrorNamingAMissingColumn) {
 }
 
 }  // namespace
+}  // namespace inputs_test
 }  // namespace v2vlp::evaluation

@@ -19,6 +19,7 @@
 #include "v2vlp/evaluation/report.hpp"
 
 namespace v2vlp::evaluation {
+namespace recompute_test {  // the file's own names: test files share unity batches
 namespace {
 
 // Two independent computations of the same error differ only in rounding of ~20 m coordinates.
@@ -240,4 +241,5 @@ TEST(Recompute, GnssDiffFiguresOfTheReportAndItsNearSliceFollowFromTheGnssTruthA
 }
 
 }  // namespace
+}  // namespace recompute_test
 }  // namespace v2vlp::evaluation

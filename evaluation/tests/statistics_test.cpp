@@ -10,6 +10,7 @@
 #include <vector>
 
 namespace v2vlp::evaluation {
+namespace statistics_test {  // the file's own names: test files share unity batches
 namespace {
 
 // The hand values are exact decimals; only the interpolation's double rounding separates them.
@@ -65,4 +66,5 @@ TEST(ErrorStats, RejectsNegativeAndNonFiniteErrors) {
 }
 
 }  // namespace
+}  // namespace statistics_test
 }  // namespace v2vlp::evaluation

@@ -13,6 +13,7 @@
 #include "v2vlp/evaluation/report.hpp"
 
 namespace v2vlp::evaluation {
+namespace targets_test {  // the file's own names: test files share unity batches
 namespace {
 
 using test::method;
@@ -382,4 +383,5 @@ TEST(Targets, IsWrittenAsATargetsArrayAndAMarkdownSection) {
 }
 
 }  // namespace
+}  // namespace targets_test
 }  // namespace v2vlp::evaluation

@@ -10,6 +10,7 @@
 #include "v2vlp/localization/angles.hpp"
 
 namespace v2vlp::evaluation {
+namespace truth_test {  // the file's own names: test files share unity batches
 namespace {
 
 // Linear interpolation of a few metres and radians in double precision.
@@ -104,4 +105,5 @@ TEST(TruthTrajectories, RejectsANonPositiveGapAtConstruction) {
 }
 
 }  // namespace
+}  // namespace truth_test
 }  // namespace v2vlp::evaluation

@@ -14,6 +14,7 @@
 #include <vector>
 
 namespace v2vlp::io {
+namespace csv_test {  // the file's own names: test files share unity batches
 namespace {
 
 using Fields = std::vector<std::string>;
@@ -248,4 +249,5 @@ TEST(CsvReader, ReadsQuotedNumbersAndCrlfLineEnds) {
 }
 
 }  // namespace
+}  // namespace csv_test
 }  // namespace v2vlp::io

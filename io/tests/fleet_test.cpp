@@ -7,6 +7,7 @@
 
 #include "v2vlp/localization/angles.hpp"
 
+namespace fleet_test {  // the file's own names: test files share unity batches
 namespace {
 
 using v2vlp::io::FleetError;
@@ -170,3 +171,4 @@ TEST(Fleet, AMissingFileIsAnErrorNamingIt) {
 }
 
 }  // namespace
+}  // namespace fleet_test

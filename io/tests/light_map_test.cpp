@@ -7,6 +7,7 @@
 
 #include "v2vlp/localization/angles.hpp"
 
+namespace light_map_test {  // the file's own names: test files share unity batches
 namespace {
 
 using v2vlp::io::LightMapError;
@@ -97,3 +98,4 @@ TEST(LightMap, AMissingFileIsAnErrorNamingIt) {
 }
 
 }  // namespace
+}  // namespace light_map_test

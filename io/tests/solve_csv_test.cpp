@@ -12,6 +12,7 @@
 #include "v2vlp/localization/angles.hpp"
 
 namespace v2vlp::io {
+namespace solve_csv_test {  // the file's own names: test files share unity batches
 namespace {
 
 constexpr const char* kHeader =
@@ -126,4 +127,5 @@ TEST(SolveCsvColumns, AHeaderWithoutRequiredColumnsListsEveryMissingOne) {
 }
 
 }  // namespace
+}  // namespace solve_csv_test
 }  // namespace v2vlp::io

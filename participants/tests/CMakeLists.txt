@@ -15,9 +15,6 @@ add_executable(v2vlp_participants_tests
   fault_test.cpp
 )
 target_link_libraries(v2vlp_participants_tests PRIVATE v2vlp::participants GTest::gtest_main v2vlp::warnings)
-# Each file keeps its own constants (DDS domain offset, match timeout, tolerances) under the same
-# names in an anonymous namespace: one TU per file.
-set_target_properties(v2vlp_participants_tests PROPERTIES UNITY_BUILD OFF)
 target_compile_definitions(v2vlp_participants_tests PRIVATE
   V2VLP_TEST_PROFILES="${PROJECT_BINARY_DIR}/qos/v2vlp_profiles.xml"
   V2VLP_TEST_BUILD_DIR="${PROJECT_BINARY_DIR}"

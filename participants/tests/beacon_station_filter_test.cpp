@@ -14,6 +14,7 @@
 #include "v2vlp/participants/participant.hpp"
 #include "v2vlp/participants/publishers.hpp"
 
+namespace beacon_station_filter_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -119,3 +120,4 @@ TEST_F(BeaconStationFilterTest, WithoutTheFilterAServiceReceivesEveryStationsBea
 }
 
 }  // namespace
+}  // namespace beacon_station_filter_test

@@ -13,6 +13,7 @@
 #include "rotation_scenario.hpp"
 #include "v2vlp/localization/angles.hpp"
 
+namespace estimator_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -287,3 +288,4 @@ TEST(TwoSampleEstimator, InvalidOptionsThrowNamingTheField) {
 }
 
 }  // namespace
+}  // namespace estimator_test

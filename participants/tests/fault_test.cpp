@@ -31,6 +31,7 @@
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp_typesPubSubTypes.h"
 
+namespace fault_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -473,3 +474,4 @@ TEST_F(FaultTest, AfterTheSourceClocksJumpBackThePosesResumeWithinTheBound) {
 }
 
 }  // namespace
+}  // namespace fault_test

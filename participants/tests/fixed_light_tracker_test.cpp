@@ -12,6 +12,7 @@
 #include <limits>
 #include <random>
 
+namespace fixed_light_tracker_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -135,3 +136,4 @@ TEST(FixedLightTracker, AVehicleWithoutARoofDetectorOrABadMapThrowsAtConstructio
 }
 
 }  // namespace
+}  // namespace fixed_light_tracker_test

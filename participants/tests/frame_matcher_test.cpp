@@ -9,6 +9,7 @@
 #include "rotation_scenario.hpp"
 #include "v2vlp/localization/angles.hpp"
 
+namespace frame_matcher_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -562,3 +563,4 @@ TEST(FrameMatcher, AnOdometryThatWouldOverflowIsDroppedAndTheSamplesKeepFiniteOd
 }
 
 }  // namespace
+}  // namespace frame_matcher_test

@@ -17,6 +17,7 @@
 #include "drive.hpp"
 #include "v2vlp/localization/angles.hpp"
 
+namespace misbehaviour_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -485,3 +486,4 @@ TEST(MisbehaviourDetector, InvalidOptionsThrowNamingTheField) {
 }
 
 }  // namespace
+}  // namespace misbehaviour_test

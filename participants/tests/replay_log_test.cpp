@@ -7,6 +7,7 @@
 
 #include "rotation_scenario.hpp"
 
+namespace replay_log_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -91,3 +92,4 @@ TEST(ReplayLog, AMissingFileOrColumnIsAnError) {
 }
 
 }  // namespace
+}  // namespace replay_log_test

@@ -19,6 +19,7 @@
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp_typesPubSubTypes.h"
 
+namespace rx_station_filter_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -153,3 +154,4 @@ TEST_F(RxStationFilterDds, RefusesAnotherExpressionOrAStationThatIsNoNumber) {
 }
 
 }  // namespace
+}  // namespace rx_station_filter_test

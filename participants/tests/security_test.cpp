@@ -26,6 +26,7 @@
 #include "v2vlp/participants/security.hpp"
 #include "v2vlp/participants/subscribers.hpp"
 
+namespace security_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -324,3 +325,4 @@ TEST_F(SecurityTest, TheScriptKeepsItsCaAndCertificatesWhenRunAgain) {
 }
 
 }  // namespace
+}  // namespace security_test

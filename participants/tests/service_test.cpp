@@ -21,6 +21,7 @@
 #include "v2vlp/participants/topics.hpp"
 #include "v2vlp_typesPubSubTypes.h"
 
+namespace service_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -362,3 +363,4 @@ TEST_F(ServiceTest, AMalformedPayloadFailsToDeserializeInsteadOfThrowing) {
 }
 
 }  // namespace
+}  // namespace service_test

@@ -18,6 +18,7 @@
 #include "v2vlp/localization/angles.hpp"
 #include "v2vlp/participants/frame_matcher.hpp"
 
+namespace window_pose_estimator_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -496,3 +497,4 @@ TEST(CompositeEstimator, PublishesTheTwoSampleAndTheWindowMethodsSideBySide) {
 }
 
 }  // namespace
+}  // namespace window_pose_estimator_test

@@ -7,6 +7,7 @@
 
 #include "v2vlp/localization/angles.hpp"
 
+namespace wire_test {  // the file's own names: test files share unity batches
 namespace {
 
 using namespace v2vlp;
@@ -34,3 +35,4 @@ TEST(Wire, AFinitePoseFarAwayStillHasAFiniteRangeOnTheWire) {
 }
 
 }  // namespace
+}  // namespace wire_test

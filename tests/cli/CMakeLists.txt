@@ -7,6 +7,4 @@ add_executable(v2vlp_cli_tests
 target_link_libraries(v2vlp_cli_tests PRIVATE v2vlp::localization v2vlp::io GTest::gtest_main v2vlp::warnings)
 target_compile_definitions(v2vlp_cli_tests PRIVATE V2VLP_CLI_PATH="$<TARGET_FILE:v2vlp>")
 add_dependencies(v2vlp_cli_tests v2vlp)
-# Each command's test file has its own CSV columns, header and Rejection type: one TU per file.
-set_target_properties(v2vlp_cli_tests PROPERTIES UNITY_BUILD OFF)
 gtest_discover_tests(v2vlp_cli_tests DISCOVERY_TIMEOUT 60)

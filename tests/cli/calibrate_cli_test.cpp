@@ -17,6 +17,7 @@
 #include "v2vlp/localization/noise.hpp"
 
 namespace v2vlp::cli_test {
+namespace calibrate_cli_test {  // the file's own names: test files share unity batches
 namespace {
 
 // Noiseless readings written with round-trip precision, read back into the same doubles, and
@@ -321,4 +322,5 @@ TEST(Calibrate, HelpDocumentsEveryColumnAndTheOutput) {
 }
 
 }  // namespace
+}  // namespace calibrate_cli_test
 }  // namespace v2vlp::cli_test

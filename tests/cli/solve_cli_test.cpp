@@ -19,6 +19,7 @@
 #include "v2vlp/localization/two_sample.hpp"
 
 namespace v2vlp::cli_test {
+namespace solve_cli_test {  // the file's own names: test files share unity batches
 namespace {
 
 // The acceptance criterion of the solve command: every admissible case answered to within
@@ -623,4 +624,5 @@ TEST(Solve, HelpDocumentsEveryColumnAndTheOutput) {
 }
 
 }  // namespace
+}  // namespace solve_cli_test
 }  // namespace v2vlp::cli_test
