@@ -75,10 +75,15 @@ double pd_yaw(const MatchedSample& s) { return s.rx_yaw + s.detector.boresight_r
 // only with the bearing, eps = |p2| - |p2 - delta|. Exact for radial motion at the first step;
 // otherwise the iterates settle within a few steps (eps is the projection of delta on the
 // bearing, which moves little with the range).
-// 1 nm of range change: rounding, far below the model's error. The bisection halves a bracket of
-// at most |delta| (a few metres) 40 times: below 1e-11 m.
+// 1 nm of range change: rounding, far below the model's error.
 constexpr int kRangeChangeIterations = 30;
 constexpr double kRangeChangeConvergenceM = 1e-9;
+// A fixed point past the largest range change the readings allow lies on that edge, found by
+// bisection to 1 um: near the edge the position moves with the square root of the range change's
+// distance to it, so a micrometre leaves about a millimetre, against the closed form's model error
+// of centimetres to metres in traffic (RangeChangePairsInStraightFollowing...). Bisecting to 1 nm
+// took 60 % of the service's range-change solves. At most 40 halvings of |delta| (a few metres).
+constexpr double kRangeChangeEdgeM = 1e-6;
 constexpr int kRangeChangeBisections = 40;
 // 0.97^30 = 0.4: first guesses down to |delta| cos(66 deg), far beyond max_range_change_bearing_rad
 // between the two samples' bearings at any range where 0.5 m of motion is informative.
@@ -172,7 +177,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
       // Past the largest range change the readings allow (the mirror pair merged on the axis of
       // the gain): the fixed point lies on that edge. Bisect to it.
       double eps_fail = next;
-      for (int b = 0; b < kRangeChangeBisections && std::abs(eps_fail - eps_ok) > kRangeChangeConvergenceM; ++b) {
+      for (int b = 0; b < kRangeChangeBisections && std::abs(eps_fail - eps_ok) > kRangeChangeEdgeM; ++b) {
         m.range_change_m = 0.5 * (eps_ok + eps_fail);
         const TwoSampleSolution mid = solver.solve_range_change(m);
         if (mid.status == SolveStatus::ok) {
@@ -182,7 +187,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
           eps_fail = *m.range_change_m;
         }
       }
-      converged = std::abs(eps_fail - eps_ok) <= kRangeChangeConvergenceM;
+      converged = std::abs(eps_fail - eps_ok) <= kRangeChangeEdgeM;
     }
     if (!converged) {
       any_unconverged = true;
