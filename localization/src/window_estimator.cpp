@@ -87,7 +87,7 @@ struct WindowEstimator::Prepared {
   PriorMat nuisance_prior_info;  // the nuisance states' marginal prior information (no heading prior)
   int prior_rows() const { return static_cast<int>(prior_sqrt_info.rows()); }
   // The weighted Jacobian and residuals of one linearisation (rows x dim), kept for the call:
-  // J^T J as one product is several times faster than a rank update per reading.
+  // J^T J from its columns (gram) is several times faster than a rank update per reading.
   mutable Eigen::MatrixXd jacobian;
   mutable Eigen::VectorXd residuals;
   mutable Eigen::VectorXd huber_scale;
