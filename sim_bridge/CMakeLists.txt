@@ -20,7 +20,9 @@ add_library(v2vlp_sim_bridge
 )
 add_library(v2vlp::sim_bridge ALIAS v2vlp_sim_bridge)
 # Each includes sumo_api_impl.inc for its own SUMO namespace (libsumo, libtraci): one TU each.
-set_source_files_properties(src/libsumo_simulation.cpp src/libtraci_simulation.cpp
+# bridge.cpp's Bridge::Impl holds types of its anonymous namespace, which GCC flags
+# (-Wsubobject-linkage) in any file but the TU's main one.
+set_source_files_properties(src/libsumo_simulation.cpp src/libtraci_simulation.cpp src/bridge.cpp
   PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 set_target_properties(v2vlp_sim_bridge PROPERTIES EXPORT_NAME sim_bridge POSITION_INDEPENDENT_CODE ON)
 target_include_directories(v2vlp_sim_bridge PUBLIC
