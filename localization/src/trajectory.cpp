@@ -128,18 +128,21 @@ double LocalTrajectory::smoothed_yaw(double t) const {
 
 Pose2 LocalTrajectory::integrated_pose(double t) const {
   Pose2 p;
-  p.yaw = angle_diff(yaw0_, smoothed_yaw(t));
   const std::size_t n = times_.size();
   if (n == 1) {
     p.position = positions_[0];
+    p.yaw = yaws_[0];
     return p;
   }
   // Segment [i, i+1] containing t, or the first / last one for extrapolation.
   const std::size_t i = segment_index(t);
   if (t == times_[i] || t == times_[i + 1]) {  // at a beacon (every reading of the localization service)
-    p.position = positions_[t == times_[i] ? i : i + 1];
+    const std::size_t b = t == times_[i] ? i : i + 1;
+    p.position = positions_[b];
+    p.yaw = yaws_[b];
     return p;
   }
+  p.yaw = angle_diff(yaw0_, smoothed_yaw(t));
   const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
   // Constant speed and yaw rate over the segment: the centre moves on a circular arc that turns
   // by the heading change dpsi and ends at the measured displacement (the chord). In the chord's

@@ -31,6 +31,7 @@ struct WindowEstimator::Prepared {
   static constexpr int kMaxDim = 3 + 2 * kMaxNuisance + 2 * kMaxOdometryModes;
   // The ego's and the neighbour's motion at one reading instant t_k, shared by its readings.
   struct Instant {
+    double time_s;                  // t_k
     Eigen::Matrix2d ego_rot_t;      // R(-eps_k): ego reference frame -> ego frame at t_k
     Eigen::Vector2d ego_pos;        // ego centre at t_k in the ego reference frame
     double ego_yaw;                 // eps_k
@@ -728,7 +729,6 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     Eigen::Vector2d led_dir;  // the LED's boresight in the neighbour's body frame
   };
   std::vector<PairConstants> pairs;
-  double pose_time = std::numeric_limits<double>::quiet_NaN();
   Pose2 nb;
   Eigen::Matrix2d nb_rot = Eigen::Matrix2d::Identity();
   const bool white = std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0;
@@ -738,8 +738,6 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
   }
   p.rows.reserve(problem.observations.size());
   p.instants.reserve(problem.observations.size());
-  std::vector<double> instant_times;
-  instant_times.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
     const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
@@ -771,12 +769,12 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
                        Eigen::Vector2d(std::cos(led->boresight_rad), std::sin(led->boresight_rad))});
       pc = pairs.end() - 1;
     }
-    if (p.instants.empty() || !(o.time_s == pose_time)) {
-      pose_time = o.time_s;
+    if (p.instants.empty() || !(o.time_s == p.instants.back().time_s)) {
       nb = problem.neighbour_motion->relative_pose(o.time_s);
       nb_rot = nb.rotation();
       const Pose2 eg = problem.ego_motion->relative_pose(o.time_s);
       Prepared::Instant in;
+      in.time_s = o.time_s;
       in.ego_rot_t = rot(-eg.yaw);
       in.ego_pos = eg.position;
       in.ego_yaw = eg.yaw;
@@ -801,7 +799,6 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       in.odometry_basis.setZero();
       in.odometry_remainder = 0.0;
       p.instants.push_back(in);
-      instant_times.push_back(o.time_s);
     }
     Prepared::Row r;
     r.instant = static_cast<int>(p.instants.size()) - 1;
@@ -828,13 +825,13 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
   // w_j = (j + 1/2) pi (the Karhunen-Loeve expansion of a Wiener process on [0, T]).
   const double rate = problem.odometry_variance_rate;
   double span = 0.0;
-  for (double t : instant_times) span = std::max(span, problem.reference_time_s - t);
+  for (const auto& in : p.instants) span = std::max(span, problem.reference_time_s - in.time_s);
   if (std::isfinite(rate) && rate > 0.0 && span > 0.0) {
     p.no = options_.odometry_modes;
     const double scale = std::sqrt(2.0 * rate * span);
     for (std::size_t i = 0; i < p.instants.size(); ++i) {
       auto& in = p.instants[i];
-      const double s_k = std::clamp(problem.reference_time_s - instant_times[i], 0.0, span);
+      const double s_k = std::clamp(problem.reference_time_s - in.time_s, 0.0, span);
       double modelled = 0.0;
       for (int j = 0; j < p.no; ++j) {
         const double w = (j + 0.5) * kPi;
