@@ -349,6 +349,28 @@ TwoSampleSolution TwoSampleSolver::solve_both_rotation(const TwoSampleMeasuremen
   return s;
 }
 
+// The bearings facing both the LED (yaw led_yaw) and the photodiode (pd_yaw), inset from the
+// ends, and where on them the angular gain peaks. ln g(b) = m ln cos(phi) + ln cos(theta) is
+// strictly concave: one maximum, so a level has at most two roots, one on each side of it (the
+// mirror pair). Its slope -m tan(phi) - tan(theta) is strictly decreasing and +inf/-inf at the
+// ends of the arc. nullopt when no bearing faces both.
+std::optional<TwoSampleSolver::GainPeak> TwoSampleSolver::gain_peak(double led_yaw, double pd_yaw) const {
+  const double centres[2] = {led_yaw - kPi, pd_yaw};
+  const double half[2] = {kPi / 2, kPi / 2};
+  const Arc arc = intersect_arcs(centres, half, 2);
+  if (arc.empty()) return std::nullopt;
+  const double inset = kArcInset * (arc.hi - arc.lo);
+  GainPeak p;
+  p.lo = arc.lo + inset;
+  p.hi = arc.hi - inset;
+  const double mm = channel_.lambertian_order();
+  const auto slope = [&](double b) { return -mm * std::tan(b + kPi - led_yaw) - std::tan(b - pd_yaw); };
+  const double s_lo = slope(p.lo), s_hi = slope(p.hi);
+  p.bearing = (s_lo > 0.0 && s_hi < 0.0) ? refine_root(slope, p.lo, p.hi, s_lo, s_hi) : (s_lo <= 0.0 ? p.lo : p.hi);
+  p.log_gain = mm * std::log(std::cos(p.bearing + kPi - led_yaw)) + std::log(std::cos(p.bearing - pd_yaw));
+  return p;
+}
+
 TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement& m) const {
   auto s = make_result(TwoSampleMethod::range_change, SolveStatus::invalid, "");
   if (!finite_measurement(m)) return with_status(std::move(s), SolveStatus::invalid, "a heading, RSS or range change is not finite");
@@ -367,27 +389,16 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
   const double d1 = d2 - eps;
   if (!(d2 > 0.0 && d1 > 0.0))
     return with_status(std::move(s), SolveStatus::no_solution, "the RSS change contradicts the sign of the range change");
-  const double mm = channel_.lambertian_order();
   const double log_target = std::log(q2 * d2 * d2 / channel_.k());  // ln(cos^m(phi) cos(theta))
-
-  const double centres[2] = {m.led_yaw2 - kPi, m.pd_yaw2};
-  const double half[2] = {kPi / 2, kPi / 2};
-  const Arc arc = intersect_arcs(centres, half, 2);
-  if (arc.empty())
-    return with_status(std::move(s), SolveStatus::no_solution, "no bearing faces both the LED and the photodiode");
-  const double inset = kArcInset * (arc.hi - arc.lo);
-  const double lo = arc.lo + inset, hi = arc.hi - inset;
-  // ln g(b) = m ln cos(phi) + ln cos(theta) is strictly concave: one maximum, so at most two
-  // roots, one on each side of it (the mirror pair). Its slope -m tan(phi) - tan(theta) is
-  // strictly decreasing and +inf/-inf at the ends of the hemisphere arc.
+  const std::optional<GainPeak> peak = gain_peak(m.led_yaw2, m.pd_yaw2);
+  if (!peak) return with_status(std::move(s), SolveStatus::no_solution, "no bearing faces both the LED and the photodiode");
+  const double lo = peak->lo, hi = peak->hi, b_max = peak->bearing;
+  const double mm = channel_.lambertian_order();
   const auto log_gain = [&](double b) {
     return mm * std::log(std::cos(b + kPi - m.led_yaw2)) + std::log(std::cos(b - m.pd_yaw2));
   };
-  const auto slope = [&](double b) { return -mm * std::tan(b + kPi - m.led_yaw2) - std::tan(b - m.pd_yaw2); };
-  const double s_lo = slope(lo), s_hi = slope(hi);
-  const double b_max = (s_lo > 0.0 && s_hi < 0.0) ? refine_root(slope, lo, hi, s_lo, s_hi) : (s_lo <= 0.0 ? lo : hi);
   const auto h = [&](double b) { return log_gain(b) - log_target; };
-  const double h_max = h(b_max);
+  const double h_max = peak->log_gain - log_target;
   std::vector<double> roots;
   if (h_max == 0.0) {
     roots.push_back(b_max);  // aligned: the mirror pair collapses into one solution
@@ -419,6 +430,21 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
     s.status = SolveStatus::ok;
   }
   return s;
+}
+
+std::optional<double> TwoSampleSolver::max_range_change(const TwoSampleMeasurement& m) const {
+  // What the edge depends on: both readings and sample 2's yaws (the solve's own orientation).
+  if (!(std::isfinite(m.rss1_w) && std::isfinite(m.rss2_w) && std::isfinite(m.led_yaw2) && std::isfinite(m.pd_yaw2)))
+    return std::nullopt;
+  const double n = channel_.noise_w();
+  const double q1 = m.rss1_w - n, q2 = m.rss2_w - n;
+  if (!(q1 > 0.0 && q2 > 0.0)) return std::nullopt;
+  const double one_minus = ((m.rss1_w - m.rss2_w) / q1) / (1.0 + std::sqrt(q2 / q1));
+  if (one_minus == 0.0) return std::nullopt;
+  const std::optional<GainPeak> peak = gain_peak(m.led_yaw2, m.pd_yaw2);
+  if (!peak) return std::nullopt;
+  // A solution exists while ln(q2 d2^2 / K) <= ln g(b_max), i.e. d2 <= sqrt(K g(b_max) / q2).
+  return std::sqrt(channel_.k() * std::exp(peak->log_gain) / q2) * one_minus;
 }
 
 }  // namespace v2vlp

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 
 #include "v2vlp/localization/angles.hpp"
@@ -270,6 +271,64 @@ TEST(TwoSampleSeedErrata, RangeChangeUsesTheFirstReadingWhereEq20PrintsTheTransm
   // The printed Eq. 20, d2 = eps / (1 - sqrt(P2 / Pt)) with Pt = 1 W, is nowhere near.
   const double printed = *meas.range_change_m / (1.0 - std::sqrt(meas.rss2_w / 1.0));
   EXPECT_GT(std::abs(printed - d2), 1.0);
+}
+
+// ---- The range change's edge ----
+
+// Relative distance from the edge on each side: there ln g(b_max) - ln(q2 d2^2 / K) is
+// -2 ln(1 -+ u) = +-2e-9, six orders above the rounding of the log-gain (~1e-15 of terms of
+// order 10), so the solver's root count must flip exactly across it.
+constexpr double kEdgeMargin = 1e-9;
+
+TEST(TwoSampleRangeChangeEdge, MaxRangeChangeIsWhereTheMirrorPairMerges) {
+  TwoSampleSolver::Options wide;  // no range filter: the edge is the gain's alone
+  wide.min_range_m = 0.0;
+  wide.max_range_m = std::numeric_limits<double>::infinity();
+  for (Flavour flavour : {Flavour::typical, Flavour::fov_edge, Flavour::north_wrap}) {
+    Generator gen(2000 + static_cast<int>(flavour));
+    for (int i = 0; i < kDrawsPerCase; ++i) {
+      const Draw d = gen.draw(Kind::range, flavour, i);
+      const TwoSampleSolver solver(d.channel, wide);
+      const std::optional<double> edge = solver.max_range_change(d.meas);
+      ASSERT_TRUE(edge) << "draw " << i;
+      const double truth_eps = *d.meas.range_change_m;
+      // The truth has a solution, so it lies inside the edge, on its side.
+      ASSERT_GT(truth_eps * *edge, 0.0) << "draw " << i;
+      ASSERT_LE(std::abs(truth_eps), std::abs(*edge) * (1.0 + kEdgeMargin)) << "draw " << i;
+      TwoSampleMeasurement m = d.meas;
+      m.range_change_m = *edge * (1.0 - kEdgeMargin);
+      const TwoSampleSolution inside = solver.solve_range_change(m);
+      ASSERT_GE(inside.roots_before_filters, 1) << "draw " << i << ": " << inside.message;
+      m.range_change_m = *edge * (1.0 + kEdgeMargin);
+      const TwoSampleSolution outside = solver.solve_range_change(m);
+      ASSERT_EQ(outside.roots_before_filters, 0) << "draw " << i;
+      ASSERT_EQ(outside.status, SolveStatus::no_solution) << "draw " << i;
+    }
+  }
+}
+
+TEST(TwoSampleRangeChangeEdge, ReadingsThatNoRangeChangeFitsHaveNoEdge) {
+  const Channel ch = Channel::from_constants(1e-4, 2.0, 1e-9, deg_to_rad(70.0));
+  TwoSampleMeasurement meas;
+  meas.pd_yaw1 = meas.pd_yaw2 = 0.1;
+  meas.led_yaw1 = meas.led_yaw2 = kPi + 0.2;
+  meas.rss1_w = *ch.received_power(8.0, link_angles(0.0, meas.led_yaw1, meas.pd_yaw1));
+  meas.rss2_w = *ch.received_power(6.5, link_angles(0.0, meas.led_yaw2, meas.pd_yaw2));
+  const TwoSampleSolver solver(ch);
+  ASSERT_TRUE(solver.max_range_change(meas));
+  EXPECT_LT(*solver.max_range_change(meas), 0.0) << "brighter: approaching, a negative range change";
+  TwoSampleMeasurement equal = meas;
+  equal.rss2_w = equal.rss1_w;
+  EXPECT_FALSE(solver.max_range_change(equal)) << "equal readings: the range change is invisible";
+  TwoSampleMeasurement dark = meas;
+  dark.rss1_w = 1e-9;  // at the noise offset
+  EXPECT_FALSE(solver.max_range_change(dark));
+  TwoSampleMeasurement nan = meas;
+  nan.pd_yaw2 = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(solver.max_range_change(nan));
+  TwoSampleMeasurement facing_away = meas;
+  facing_away.led_yaw2 = facing_away.pd_yaw2;  // the LED faces the way the photodiode looks
+  EXPECT_FALSE(solver.max_range_change(facing_away)) << "no bearing faces both";
 }
 
 // ---- Degenerate and invalid inputs are statuses ----

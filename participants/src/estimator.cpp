@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -78,6 +79,9 @@ double pd_yaw(const MatchedSample& s) { return s.rx_yaw + s.detector.boresight_r
 // 1 nm of range change: rounding, far below the model's error.
 constexpr int kRangeChangeIterations = 30;
 constexpr double kRangeChangeConvergenceM = 1e-9;
+// The secant step on the fixed point may go at most this many times as far as the plain step:
+// a contraction f' up to 0.9 (the plain iteration's rate here is ~0.2, so 1 / (1 - f') ~ 1.25).
+constexpr double kSecantMaxStretch = 10.0;
 // A fixed point past the largest range change the readings allow lies on that edge, found by
 // bisection to 1 um: near the edge the position moves with the square root of the range change's
 // distance to it, so a micrometre leaves about a millimetre, against the closed form's model error
@@ -126,9 +130,17 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   // A motion at an angle beta to the bearing changes the range by only |delta| cos(beta), and a
   // range change too large for the readings has no solution: then smaller ones are tried.
   const TwoSampleSolver solver(Channel(s2.emitter.emitter, s2.detector.detector), options_.solver);
+  // The largest range change the readings allow (solve_range_change has no solution beyond it).
+  const std::optional<double> edge = solver.max_range_change(m);
   double eps = s2.rss_w < partner->rss_w ? delta.norm() : -delta.norm();
+  // A radial motion past the edge is impossible: the shrinks that cannot have a solution are
+  // skipped without solving (the same first guess as trying each).
+  int shrinks = 0;
+  if (edge && eps * *edge > 0.0)
+    for (; shrinks < kRangeChangeShrinks && std::abs(eps) > std::abs(*edge); ++shrinks) eps *= kRangeChangeShrink;
   TwoSampleSolution first;
-  for (int i = 0; i < kRangeChangeShrinks; ++i, eps *= kRangeChangeShrink) {
+  first.status = SolveStatus::no_solution;  // every shrink past the edge
+  for (int i = shrinks; i < kRangeChangeShrinks; ++i, eps *= kRangeChangeShrink) {
     m.range_change_m = eps;
     first = solver.solve_range_change(m);
     if (first.status != SolveStatus::no_solution) break;
@@ -159,24 +171,57 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   for (const TwoSampleCandidate& c : first.candidates) {
     Eigen::Vector2d p = c.position;
     double eps_ok = eps;
+    double eps_before = std::numeric_limits<double>::quiet_NaN(), g_before = eps_before;  // the iterate before
     bool converged = false;
     for (int i = 0; i < kRangeChangeIterations && !converged; ++i) {
       const double next = p.norm() - (p - delta).norm();
-      if (std::abs(next - eps_ok) <= kRangeChangeConvergenceM) {
+      const double g = next - eps_ok;  // the fixed point's residual g(eps) = f(eps) - eps
+      if (std::abs(g) <= kRangeChangeConvergenceM) {
         converged = true;
         break;
       }
-      m.range_change_m = next;
-      const TwoSampleSolution sol = solver.solve_range_change(m);
+      // The plain step next = f(eps) contracts linearly (by f', ~0.2 here); the secant on g
+      // through the last two iterates superlinearly. It is taken when it goes the plain step's
+      // way by at most kSecantMaxStretch times as far; past the readings' edge, the plain step.
+      double trial = next;
+      if (std::isfinite(g_before) && g != g_before) {
+        const double secant = eps_ok - g * (eps_ok - eps_before) / (g - g_before);
+        if ((secant - eps_ok) * g > 0.0 && std::abs(secant - eps_ok) <= kSecantMaxStretch * std::abs(g)) trial = secant;
+      }
+      m.range_change_m = trial;
+      TwoSampleSolution sol = solver.solve_range_change(m);
+      if (sol.status == SolveStatus::no_solution && trial != next) {
+        m.range_change_m = trial = next;
+        sol = solver.solve_range_change(m);
+      }
       if (sol.status == SolveStatus::ok) {
         p = nearest(sol, p);
-        eps_ok = next;
+        eps_before = eps_ok;
+        g_before = g;
+        eps_ok = trial;
         continue;
       }
       if (sol.status != SolveStatus::no_solution) break;
       // Past the largest range change the readings allow (the mirror pair merged on the axis of
-      // the gain): the fixed point lies on that edge. Bisect to it.
+      // the gain): the fixed point lies on that edge. When the readings' edge lies between, one
+      // solve just inside it finds it (beyond it there is no solution, by construction); else,
+      // or when another filter refuses that solve, bisect to where the solutions end.
       double eps_fail = next;
+      if (edge && (*edge - eps_ok) * (eps_fail - *edge) > 0.0) {
+        const double toward_fail = eps_fail > eps_ok ? 1.0 : -1.0;
+        const double inside = *edge - toward_fail * 0.25 * kRangeChangeEdgeM;
+        if ((inside - eps_ok) * toward_fail > 0.0) {
+          m.range_change_m = inside;
+          const TwoSampleSolution at_edge = solver.solve_range_change(m);
+          if (at_edge.status == SolveStatus::ok) {
+            p = nearest(at_edge, p);
+            eps_ok = inside;
+            eps_fail = *edge + toward_fail * 0.25 * kRangeChangeEdgeM;
+          } else {
+            eps_fail = inside;
+          }
+        }
+      }
       for (int b = 0; b < kRangeChangeBisections && std::abs(eps_fail - eps_ok) > kRangeChangeEdgeM; ++b) {
         m.range_change_m = 0.5 * (eps_ok + eps_fail);
         const TwoSampleSolution mid = solver.solve_range_change(m);

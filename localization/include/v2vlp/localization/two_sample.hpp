@@ -95,8 +95,22 @@ class TwoSampleSolver {
   // the two mirror bearings with cos^m(phi) cos(theta) = (P2-N) d2^2 / K, the one closer to the
   // photodiode's boresight first (a neighbour is more often ahead of a detector than beside it).
   TwoSampleSolution solve_range_change(const TwoSampleMeasurement& m) const;
+  // The range change at which solve_range_change's mirror pair merges at the maximum of the
+  // angular gain: beyond it (|eps| larger, same sign) the readings ask for more light than any
+  // bearing gives at d2 = eps / (1 - sqrt((P2-N)/(P1-N))), and there is no solution. Its sign is
+  // that of the RSS decrease (receding: positive). nullopt when solve_range_change would fail for
+  // every eps: a non-finite reading or sample-2 yaw, an RSS at or below the noise offset, equal RSS, or no bearing
+  // facing both the LED and the photodiode. The other filters (range limits, field of view) may
+  // refuse an eps inside this edge as well.
+  std::optional<double> max_range_change(const TwoSampleMeasurement& m) const;
 
  private:
+  struct GainPeak {
+    double lo, hi;    // the bearings facing both, inset from the ends
+    double bearing;   // where the angular gain is largest
+    double log_gain;  // ln(cos^m(phi) cos(theta)) there
+  };
+  std::optional<GainPeak> gain_peak(double led_yaw, double pd_yaw) const;
   TwoSampleCandidate make_candidate(double bearing, double range, const TwoSampleMeasurement& m) const;
   Channel channel_;
   Options options_;
