@@ -143,6 +143,9 @@ namespace {
 // Truth kept per vehicle: the services run behind the bridge by at most a few seconds of
 // simulated time (their DDS queues); 30 s is far beyond that and a few kB per vehicle.
 constexpr double kTruthHistoryS = 30.0;
+// The chosen fit and the fit from the truth are one minimum when this close (FitDiagnostics::diagnose).
+constexpr double kSameMinimumSigmas = 0.1;
+constexpr double kSameMinimumFloorM = 1e-3;
 }  // namespace
 
 FitDiagnostics::Key FitDiagnostics::key(double t, std::uint32_t ego, std::uint32_t nb, const std::string& method) {
@@ -152,7 +155,8 @@ FitDiagnostics::Key FitDiagnostics::key(double t, std::uint32_t ego, std::uint32
 FitDiagnostics::Pending::Pending(const vp::WindowFitReport& r)
     : time_s(r.time_s), ego(r.ego_station_id), neighbour(r.neighbour_station_id), method(r.method), solver(r.solver),
       neighbour_config(*r.problem.neighbour), ego_motion(*r.problem.ego_motion),
-      neighbour_motion(*r.problem.neighbour_motion), problem(r.problem), chosen(r.result.state.position) {
+      neighbour_motion(*r.problem.neighbour_motion), problem(r.problem), chosen(r.result.state.position),
+      chosen_sigma_m(vp::worst_position_sigma(r.result.covariance)) {
   problem.neighbour = &neighbour_config;
   problem.ego_motion = &ego_motion;
   problem.neighbour_motion = &neighbour_motion;
@@ -168,7 +172,7 @@ void FitDiagnostics::on_step_end(double t) {
       pending_.pop_front();
     }
   }
-  for (const auto& p : ready) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen});
+  for (const auto& p : ready) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen, p->chosen_sigma_m});
 }
 
 void FitDiagnostics::close() {
@@ -178,7 +182,7 @@ void FitDiagnostics::close() {
     closed_ = true;
     rest.swap(pending_);
   }
-  for (const auto& p : rest) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen});
+  for (const auto& p : rest) diagnose({p->time_s, p->ego, p->neighbour, p->method, p->solver, p->problem, p->chosen, p->chosen_sigma_m});
 }
 
 void FitDiagnostics::on_ground_truth(const sb::GroundTruth& g) {
@@ -220,7 +224,8 @@ void FitDiagnostics::on_fit(const vp::WindowFitReport& r) {
       return;
     }
   }
-  diagnose({r.time_s, r.ego_station_id, r.neighbour_station_id, r.method, r.solver, r.problem, r.result.state.position});
+  diagnose({r.time_s, r.ego_station_id, r.neighbour_station_id, r.method, r.solver, r.problem, r.result.state.position,
+            vp::worst_position_sigma(r.result.covariance)});
 }
 
 void FitDiagnostics::diagnose(const Fit& f) {
@@ -239,9 +244,15 @@ void FitDiagnostics::diagnose(const Fit& f) {
   Entry e;
   e.crlb_m = std::sqrt(bound(0, 0) + bound(1, 1));
   const auto from_truth = f.solver.estimate(f.problem, {truth});
+  // One minimum, reached twice: the service's fit (tracked: within ~1e-2 of its sigma of the
+  // minimum, WindowEstimator::Options::track_converged_sigmas) and the full procedure from the
+  // truth. A tenth of the fit's sigma leaves ten times that; another minimum lies farther (the
+  // ambiguity separation is 0.5 m, and a published fit's sigma is at most 1 m). A fixed 1 mm
+  // called a third of the highway's near adjacent-lane fits wrong whose sigma was 0.3-1 m.
+  const double same_minimum_m = std::max(kSameMinimumFloorM, kSameMinimumSigmas * f.chosen_sigma_m);
   e.candidate_correct = (from_truth.status == WindowEstimator::Status::ok ||
                          from_truth.status == WindowEstimator::Status::ambiguous) &&
-                        (from_truth.state.position - f.chosen).norm() < 1e-3;
+                        (from_truth.state.position - f.chosen).norm() <= same_minimum_m;
   std::lock_guard<std::mutex> lock(mutex_);
   entries_[key(f.time_s, f.ego, f.neighbour, f.method)] = e;
 }

@@ -76,7 +76,8 @@ extern const char* const kPosesCsvHeader;
 // What only a simulation knows, for the windowed estimator's fits: the Cramer-Rao bound of the
 // fit's own window at the true pose (crlb_m: the position standard deviation it allows) and
 // whether the chosen candidate is the true one (the minimum whose basin holds the truth: a fit
-// started at the truth ends there). Truth from the bridge, fits from the services' threads.
+// started at the truth ends there, within a tenth of the chosen fit's own position sigma).
+// Truth from the bridge, fits from the services' threads.
 class FitDiagnostics final : public sim_bridge::BridgeSink {
  public:
   struct Entry {
@@ -104,6 +105,7 @@ class FitDiagnostics final : public sim_bridge::BridgeSink {
     LocalTrajectory ego_motion, neighbour_motion;
     WindowProblem problem;
     Eigen::Vector2d chosen;
+    double chosen_sigma_m;  // the chosen fit's position sigma along its worst axis
     explicit Pending(const participants::WindowFitReport& r);
   };
   struct Fit {  // what a diagnosis needs, borrowed
@@ -113,6 +115,7 @@ class FitDiagnostics final : public sim_bridge::BridgeSink {
     const WindowEstimator& solver;
     const WindowProblem& problem;
     Eigen::Vector2d chosen;
+    double chosen_sigma_m;
   };
   void diagnose(const Fit& f);
   std::optional<Pose2> truth_at(std::uint32_t station, double t) const;  // mutex held
