@@ -271,31 +271,47 @@ void robust(double r, double k, double* out, double* scale) {
 // the heading prior's marginal: normalised readings through the Huber loss, and the prior. The
 // nuisance states join afterwards (refine_with_nuisance): they are small, nearly linear and
 // well constrained by their prior, and a 3-column QR per LM iteration is 5x cheaper than 7.
+//
+// Eigen's LM asks for the Jacobian at the point whose residuals it has just accepted: the
+// residuals' pass computes the gradients too (the reading's power, its costliest part, is the
+// same) and keeps them for that call, which then costs a copy.
+constexpr double kPoseTol = 1e-10, kPoseTolWithNuisance = 1e-7;
+
 struct PoseFunctor : Eigen::DenseFunctor<double> {
   const WindowEstimator::Prepared& p;
   double huber;
+  mutable Eigen::Vector3d cached_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  mutable Eigen::MatrixXd cached_jacobian;  // the readings' rows at cached_at
   PoseFunctor(const WindowEstimator::Prepared& prep, double huber_threshold)
       : Eigen::DenseFunctor<double>(3, static_cast<int>(prep.rows.size()) + (prep.has_prior ? 1 : 0)),
-        p(prep), huber(huber_threshold) {}
+        p(prep), huber(huber_threshold), cached_jacobian(static_cast<Eigen::Index>(prep.rows.size()), 3) {}
 
   int operator()(const InputType& xd, ValueType& f) const {
     const StateVec x = xd;
     const StateTrig st(x, p, false);
+    GradRow g;
     const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double s;
-      robust((predict_row(p, r, st, nullptr) - r.z) / r.sigma, huber, &f[i], &s);
+      robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &f[i], &s);
+      cached_jacobian.row(i) = g * (s / r.sigma);
     }
+    cached_at = xd;
     if (p.has_prior) f[nr] = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
     return 0;
   }
 
   int df(const InputType& xd, JacobianType& j) const {
+    const auto nr = static_cast<Eigen::Index>(p.rows.size());
+    if (xd == cached_at) {
+      j.topRows(nr) = cached_jacobian;
+      if (p.has_prior) j.row(nr) << 0.0, 0.0, 1.0 / p.prior_sigma;
+      return 0;
+    }
     const StateVec x = xd;
     const StateTrig st(x, p, false);
     GradRow g;
-    const auto nr = static_cast<Eigen::Index>(p.rows.size());
     for (Eigen::Index i = 0; i < nr; ++i) {
       const auto& r = p.rows[static_cast<std::size_t>(i)];
       double out, s;
@@ -1106,8 +1122,11 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     PoseFunctor f(prep, options_.huber_threshold);
     Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
     lm.setMaxfev(options_.max_function_evaluations);
-    lm.setXtol(1e-10);  // relative step: 1 um at 10 m, far below any noise
-    lm.setFtol(1e-10);
+    // Relative step and cost change: 1 nm at 10 m when this is the answer; 1 um when the full
+    // state's refinement follows, which stops at 1 um itself (refine_with_nuisance).
+    const double tol = dim > 3 ? kPoseTolWithNuisance : kPoseTol;
+    lm.setXtol(tol);
+    lm.setFtol(tol);
     lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
     Eigen::VectorXd pose(3);
     pose << s.position.x(), s.position.y(), s.heading;
