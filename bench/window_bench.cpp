@@ -68,10 +68,14 @@ BENCHMARK(BM_WindowUpdateColdStart)->ArgsProduct({{0, 1}, {0, 1, 2}})->ArgNames(
 // sample, 10: the service's 0.1 s update period) over one drive with the service's noise
 // (receiver, compasses, odometry), and is started from the previous result carried by the
 // odometry (WindowEstimator::update). The windows and their trajectories are built beforehand;
-// only the update is timed, cycling through 50 windows.
+// only the update is timed, cycling through 50 windows. merge_ms: the readings of each pair
+// fitted as their means over buckets of that length (WindowEstimator::Options::merge_readings_s;
+// 50 as the service runs it, 0 every reading its own row).
 void BM_WindowTrackSliding(benchmark::State& state) {
   const bool multiface = state.range(0) != 0;
   const int nuisance = static_cast<int>(state.range(1)), step = static_cast<int>(state.range(2));
+  WindowEstimator::Options options;
+  options.merge_readings_s = 1e-3 * static_cast<double>(state.range(3));  // the service's: 50 ms
   const Scene s = Fixture::make(multiface);
   Rng rng(1);
   const auto noise = testing::default_noise_night();
@@ -82,7 +86,7 @@ void BM_WindowTrackSliding(benchmark::State& state) {
   constexpr int kWindows = 51;
   const auto windows = testing::sliding_windows(s, kWindows, step, &noise, &rng, nuisance >= 1 ? &compass : nullptr,
                                                 nuisance >= 2 ? &odometry : nullptr);
-  const WindowEstimator est(s.ego, noise);
+  const WindowEstimator est(s.ego, noise, options);
   struct Window {
     LocalTrajectory ego, nb;
     WindowProblem p;
@@ -126,8 +130,8 @@ void BM_WindowTrackSliding(benchmark::State& state) {
   state.counters["linearisations"] = static_cast<double>(linearisations) / std::max(1, updates);
 }
 BENCHMARK(BM_WindowTrackSliding)
-    ->ArgsProduct({{0, 1}, {0, 1, 2}, {1, 10}})
-    ->ArgNames({"multiface", "nuisance", "step"})
+    ->ArgsProduct({{0, 1}, {0, 1, 2}, {1, 10}, {0, 50}})
+    ->ArgNames({"multiface", "nuisance", "step", "merge_ms"})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_TrajectoryFromBeacons(benchmark::State& state) {

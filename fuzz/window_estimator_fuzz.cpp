@@ -6,12 +6,13 @@
 //
 // Layout: flags u8 (bit 0: raw sensor numbers instead of the default sensors; bit 1: the
 // deployed default options instead of a small fan of starts; bit 2: raw beacon and reading times
-// instead of a regular grid), detector count u8 (% 3 + 1) and per detector (raw: area, gain, fov,
-// noise, x, y, boresight f64), emitter count u8 (% 3 + 1) and per emitter (raw: power, order, x, y,
-// boresight f64), then per vehicle (ego, neighbour) a beacon count u8 (% 12 + 1) and per beacon
-// (time if bit 2, yaw, forward, left: f64), the reading count u8 (% 64) and per reading (time if
-// bit 2: f64; detector, led: u8; rss: f64), the reference time, prior mean, prior sigma, compass
-// white sigma (f64), a start count u8 (% 3) and per start x, y, heading (f64).
+// instead of a regular grid; bit 3: readings merged over 50 ms, as the service fits them),
+// detector count u8 (% 3 + 1) and per detector (raw: area, gain, fov, noise, x, y, boresight
+// f64), emitter count u8 (% 3 + 1) and per emitter (raw: power, order, x, y, boresight f64), then
+// per vehicle (ego, neighbour) a beacon count u8 (% 12 + 1) and per beacon (time if bit 2, yaw,
+// forward, left: f64), the reading count u8 (% 64) and per reading (time if bit 2: f64; detector,
+// led: u8; rss: f64), the reference time, prior mean, prior sigma, compass white sigma (f64), a
+// start count u8 (% 3) and per start x, y, heading (f64).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -56,7 +57,7 @@ std::optional<LocalTrajectory> trajectory(fuzz::Input& in, bool raw_times) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::Input in(data, size);
   const std::uint8_t flags = in.u8();
-  const bool raw_sensors = flags & 1, deployed_options = flags & 2, raw_times = flags & 4;
+  const bool raw_sensors = flags & 1, deployed_options = flags & 2, raw_times = flags & 4, merged = flags & 8;
 
   VehicleConfig ego, neighbour;
   ego.station_id = 1;
@@ -94,6 +95,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     options.refined_starts = 2;
     options.max_function_evaluations = 50;
   }
+  if (merged) options.merge_readings_s = 0.05;
   std::optional<WindowEstimator> estimator;
   try {
     estimator.emplace(ego, ShotThermalParams::night(), options);

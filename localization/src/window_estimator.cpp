@@ -59,6 +59,12 @@ struct WindowEstimator::Prepared {
     double k, m, n, fov, cos_fov;
     double z, sigma;
     double sigma_reading;  // the receiver noise alone; sigma adds the odometry remainder to it
+    // A merged row (Options::merge_readings_s) is predicted as the mean of the model at two
+    // instants t_m -+ s (t_m and s^2 the mean and variance of its readings' times): exact for a
+    // light that changes quadratically in time, where the model at t_m alone errs by
+    // h''(t_m) s^2 / 2. The fields above are the first point's; twin_instant < 0: one point.
+    int twin_instant = -1;
+    Eigen::Vector2d twin_led_in_nb_ref, twin_led_dir_in_nb_ref, twin_swing;
   };
   std::vector<Instant> instants;
   // An instant's motion with the nuisance states applied, at the state of one evaluation.
@@ -71,6 +77,18 @@ struct WindowEstimator::Prepared {
     double nb_dyaw;            // the neighbour yaw's correction
   };
   std::vector<Row> rows;
+  int readings = 0;    // the readings the rows stand for (several per row when merged)
+  // A usable reading (or the mean of several: Options::merge_readings_s) and its pair's constants.
+  struct Reading {
+    double time_s, rss_w;
+    double time_spread_s;  // standard deviation of the merged readings' times (0: one reading)
+    int count;
+    int pair;  // index into prepare()'s pair constants
+    const MountedEmitter* led;
+    const DetectorModel* det;
+  };
+  std::vector<Reading> usable;  // prepare()'s buffer
+  std::vector<Pose2> nb_poses;  // prepare()'s: the neighbour's pose at each instant
   int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
   int no = 0;          // odometry modes (two states each)
   bool odometry_remainder = false;  // some row's noise takes a remainder of the walk
@@ -196,14 +214,22 @@ struct StateTrig {
 // dot and cross products (cos and sin of phi and theta) so that a reading costs one pow and no
 // other transcendental. Outside the admissible angles the model gives the noise offset N and a
 // zero gradient.
-double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r, const StateTrig& st,
-                   GradRow* grad) {
-  const auto& is = (*st.at)[static_cast<std::size_t>(r.instant)];
-  const Eigen::Vector2d led_pos = r.led_in_nb_ref + is.nb_shift + r.swing * is.nb_dyaw;
+// One point of a row: its instant and the LED's geometry there.
+struct RowPoint {
+  int instant;
+  const Eigen::Vector2d& led_in_nb_ref;
+  const Eigen::Vector2d& led_dir_in_nb_ref;
+  const Eigen::Vector2d& swing;
+};
+
+double predict_point(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r, const RowPoint& pt,
+                     const StateTrig& st, GradRow* grad) {
+  const auto& is = (*st.at)[static_cast<std::size_t>(pt.instant)];
+  const Eigen::Vector2d led_pos = pt.led_in_nb_ref + is.nb_shift + pt.swing * is.nb_dyaw;
   const Eigen::Vector2d led_rot = st.r_psi * led_pos;
   const Eigen::Vector2d u = st.x.head<2>() + led_rot - is.base;  // ego centre at t_k -> LED, reference axes
   const Eigen::Vector2d v = is.r_eps * u - r.pd_mount;            // PD -> LED at t_k
-  const Eigen::Vector2d led_dir = is.led_turn * r.led_dir_in_nb_ref;
+  const Eigen::Vector2d led_dir = is.led_turn * pt.led_dir_in_nb_ref;
   const double d2 = v.squaredNorm();
   const double d = std::sqrt(d2);
   // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v.
@@ -216,7 +242,7 @@ double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Pr
   const double q = r.k * std::pow(c_ph, r.m) * c_th / d2;
   if (grad) {
     grad->resize(st.x.size());
-    const auto& in = p.instants[static_cast<std::size_t>(r.instant)];
+    const auto& in = p.instants[static_cast<std::size_t>(pt.instant)];
     // d ln q / d bearing = -m tan(phi) - tan(theta); d ln q / d led_yaw = m tan(phi);
     // d ln q / d v (through the range) = -2 v / d^2; d bearing / d v = (-v_y, v_x) / d^2.
     const double tp = s_ph / c_ph, tt = s_th / c_th;
@@ -235,7 +261,7 @@ double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Pr
     // and turns its boresight.
     if (st.nn > 0) {
       const Eigen::RowVector2d dq_dled = dq_dv * is.r_both;
-      const double turn = dq_dled.dot(r.swing) + dq_dled_yaw;
+      const double turn = dq_dled.dot(pt.swing) + dq_dled_yaw;
       for (int j = 0; j < st.nn; ++j)
         (*grad)[3 + st.ne + j] = dq_dled.dot(in.nb_pos_jac.col(j)) + turn * in.nb_yaw_jac[j];
     }
@@ -244,6 +270,25 @@ double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Pr
     for (int j = 0; j < st.no; ++j) grad->segment<2>(oo + 2 * j) = dq_du * in.odometry_basis[j];
   }
   return q + r.n;
+}
+
+double predict_row(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r, const StateTrig& st,
+                   GradRow* grad) {
+  const double first = predict_point(p, r, {r.instant, r.led_in_nb_ref, r.led_dir_in_nb_ref, r.swing}, st, grad);
+  if (r.twin_instant < 0) return first;
+  GradRow twin_grad;
+  const double second = predict_point(p, r, {r.twin_instant, r.twin_led_in_nb_ref, r.twin_led_dir_in_nb_ref, r.twin_swing},
+                                      st, grad ? &twin_grad : nullptr);
+  if (grad) *grad = 0.5 * (*grad + twin_grad);
+  return 0.5 * (first + second);
+}
+
+// What the odometry modes leave of the walk at a row's time [m^2 per axis]; a merged row's, at
+// the mean of its two points.
+double row_remainder(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r) {
+  const double first = p.instants[static_cast<std::size_t>(r.instant)].odometry_remainder;
+  if (r.twin_instant < 0) return first;
+  return 0.5 * (first + p.instants[static_cast<std::size_t>(r.twin_instant)].odometry_remainder);
 }
 
 // The prior's residuals at a state (heading wrapped).
@@ -474,7 +519,7 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
   for (Eigen::Index i = 0; i < m; ++i) {
     auto& r = p.rows[static_cast<std::size_t>(i)];
     const double predicted = predict_row(p, r, st, &g);
-    const double remainder = p.instants[static_cast<std::size_t>(r.instant)].odometry_remainder;
+    const double remainder = row_remainder(p, r);
     if (remainder > 0.0) {
       r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
       log_det += 2.0 * std::log(r.sigma / r.sigma_reading);
@@ -646,7 +691,7 @@ void add_odometry_remainder(WindowEstimator::Prepared* p, const StateVec& x) {
   const StateTrig st(x, *p);
   GradRow g;
   for (auto& r : p->rows) {
-    const double remainder = p->instants[static_cast<std::size_t>(r.instant)].odometry_remainder;
+    const double remainder = row_remainder(*p, r);
     if (!(remainder > 0.0)) continue;
     predict_row(*p, r, st, &g);
     r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
@@ -684,6 +729,8 @@ WindowEstimator::WindowEstimator(const VehicleConfig& ego, const ShotThermalPara
   if (!(options.min_range_m >= 0.0)) throw std::invalid_argument("WindowEstimator::Options::min_range_m must be >= 0");
   if (options.default_start_bearings < 1) throw std::invalid_argument("WindowEstimator::Options::default_start_bearings must be >= 1");
   if (options.refined_starts < 1) throw std::invalid_argument("WindowEstimator::Options::refined_starts must be >= 1");
+  if (!(options.merge_readings_s >= 0.0 && std::isfinite(options.merge_readings_s)))
+    throw std::invalid_argument("WindowEstimator::Options::merge_readings_s must be finite and >= 0");
   if (options.odometry_modes < 0 || options.odometry_modes > Prepared::kMaxOdometryModes)
     throw std::invalid_argument("WindowEstimator::Options::odometry_modes must be in [0, " +
                                 std::to_string(Prepared::kMaxOdometryModes) + "]");
@@ -724,11 +771,63 @@ void WindowEstimator::Prepared::reset() {
   fresh.jacobian = std::move(jacobian);
   fresh.residuals = std::move(residuals);
   fresh.huber_scale = std::move(huber_scale);
+  fresh.usable = std::move(usable);
+  fresh.usable.clear();
+  fresh.nb_poses = std::move(nb_poses);
+  fresh.nb_poses.clear();
   fresh.rows.clear();
   fresh.instants.clear();
   fresh.instant_states.clear();
   *this = std::move(fresh);
 }
+
+namespace {
+// Options::merge_readings_s: the readings of one (detector, LED) pair in each bucket of that
+// length (counted back from the reference time) become their mean, at their mean time with the
+// spread of their times. The readings must come in time order; the result is in time order
+// again (pairs of one bucket that share their times share the mean and spread, hence instants).
+void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::Prepared::Reading>* readings) {
+  struct Open {
+    int pair;
+    double bucket;  // floor((t_ref - t) / bucket_s), as a double: any finite time is valid input
+    double dt_sum, dt2_sum, rss_sum;  // times relative to the first reading's
+    int count;
+    const WindowEstimator::Prepared::Reading* first;
+  };
+  std::vector<Open> open;
+  std::vector<WindowEstimator::Prepared::Reading> out;
+  out.reserve(readings->size());
+  const auto close = [&](const Open& a) {
+    WindowEstimator::Prepared::Reading m = *a.first;
+    const double mean_dt = a.dt_sum / a.count;
+    m.time_s = a.first->time_s + mean_dt;
+    m.time_spread_s = std::sqrt(std::max(0.0, a.dt2_sum / a.count - mean_dt * mean_dt));
+    m.rss_w = a.rss_sum / a.count;
+    m.count = a.count;
+    out.push_back(m);
+  };
+  for (const auto& r : *readings) {
+    const double bucket = std::floor((t_ref - r.time_s) / bucket_s);
+    auto it = std::find_if(open.begin(), open.end(), [&](const Open& a) { return a.pair == r.pair; });
+    if (it != open.end() && !(it->bucket == bucket)) {
+      close(*it);
+      open.erase(it);
+      it = open.end();
+    }
+    if (it == open.end()) open.push_back({r.pair, bucket, 0.0, 0.0, r.rss_w, 1, &r});
+    else {
+      const double dt = r.time_s - it->first->time_s;
+      it->dt_sum += dt;
+      it->dt2_sum += dt * dt;
+      it->rss_sum += r.rss_w;
+      ++it->count;
+    }
+  }
+  for (const auto& a : open) close(a);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+  *readings = std::move(out);
+}
+}  // namespace
 
 void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty) const {
   p.reset();
@@ -745,15 +844,12 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     Eigen::Vector2d led_dir;  // the LED's boresight in the neighbour's body frame
   };
   std::vector<PairConstants> pairs;
-  Pose2 nb;
-  Eigen::Matrix2d nb_rot = Eigen::Matrix2d::Identity();
   const bool white = std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0;
   if (white) {
     p.ne = std::min(Prepared::kMaxNuisance, problem.ego_motion->heading_terms() - 1);
     p.nn = std::min(Prepared::kMaxNuisance, problem.neighbour_motion->heading_terms() - 1);
   }
-  p.rows.reserve(problem.observations.size());
-  p.instants.reserve(problem.observations.size());
+  p.usable.reserve(problem.observations.size());
   for (const auto& o : problem.observations) {
     const DetectorModel* det = find_detector(o.detector_id);
     const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
@@ -785,12 +881,26 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
                        Eigen::Vector2d(std::cos(led->boresight_rad), std::sin(led->boresight_rad))});
       pc = pairs.end() - 1;
     }
-    if (p.instants.empty() || !(o.time_s == p.instants.back().time_s)) {
-      nb = problem.neighbour_motion->relative_pose(o.time_s);
-      nb_rot = nb.rotation();
-      const Pose2 eg = problem.ego_motion->relative_pose(o.time_s);
+    p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pc - pairs.begin()), led, det});
+  }
+  p.readings = static_cast<int>(p.usable.size());
+  if (options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p.usable);
+  p.rows.reserve(p.usable.size());
+  p.instants.reserve(p.usable.size());
+  // The neighbour's pose at each instant, for the LED geometry of its rows.
+  std::vector<Pose2>& nb_at = p.nb_poses;
+  // The instant at time t: one of the last two (a merged row's two points, shared by the pairs
+  // of its bucket), else a new one.
+  const auto instant_at = [&](double t) -> int {
+    const int n = static_cast<int>(p.instants.size());
+    for (int back = 1; back <= 2 && back <= n; ++back)
+      if (p.instants[static_cast<std::size_t>(n - back)].time_s == t) return n - back;
+    nb_at.push_back(problem.neighbour_motion->relative_pose(t));
+    {
+      const double o_time_s = t;
+      const Pose2 eg = problem.ego_motion->relative_pose(o_time_s);
       Prepared::Instant in;
-      in.time_s = o.time_s;
+      in.time_s = o_time_s;
       in.ego_rot_t = rot(-eg.yaw);
       in.ego_pos = eg.position;
       in.ego_yaw = eg.yaw;
@@ -799,14 +909,14 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       in.nb_pos_jac.setZero();
       in.nb_yaw_jac.setZero();
       if (p.ne > 0) {
-        const auto eg_jac = problem.ego_motion->relative_pose_jacobian(o.time_s);
+        const auto eg_jac = problem.ego_motion->relative_pose_jacobian(o_time_s);
         for (int j = 0; j < p.ne; ++j) {
           in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
           in.ego_yaw_jac[j] = eg_jac(2, j);
         }
       }
       if (p.nn > 0) {
-        const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(o.time_s);
+        const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(o_time_s);
         for (int j = 0; j < p.nn; ++j) {
           in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
           in.nb_yaw_jac[j] = nb_jac(2, j);
@@ -816,14 +926,31 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       in.odometry_remainder = 0.0;
       p.instants.push_back(in);
     }
+    return n;
+  };
+  for (const Prepared::Reading& o : p.usable) {
+    const PairConstants* pc = &pairs[static_cast<std::size_t>(o.pair)];
+    const MountedEmitter* led = o.led;
+    const DetectorModel* det = o.det;
     Prepared::Row r;
-    r.instant = static_cast<int>(p.instants.size()) - 1;
     // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
-    const Eigen::Vector2d mount = nb_rot * led->mount;
-    r.led_in_nb_ref = nb.position + mount;
-    r.swing = perp(mount);
-    r.led_yaw_in_nb_ref = nb.yaw + led->boresight_rad;
-    r.led_dir_in_nb_ref = nb_rot * pc->led_dir;
+    const auto place = [&](int instant, Eigen::Vector2d* led_pos, Eigen::Vector2d* swing, Eigen::Vector2d* led_dir) {
+      const Pose2& at = nb_at[static_cast<std::size_t>(instant)];
+      const Eigen::Matrix2d at_rot = at.rotation();
+      const Eigen::Vector2d mount = at_rot * led->mount;
+      *led_pos = at.position + mount;
+      *swing = perp(mount);
+      *led_dir = at_rot * pc->led_dir;
+    };
+    if (o.time_spread_s > 0.0) {
+      r.instant = instant_at(o.time_s - o.time_spread_s);
+      r.twin_instant = instant_at(o.time_s + o.time_spread_s);
+      place(r.twin_instant, &r.twin_led_in_nb_ref, &r.twin_swing, &r.twin_led_dir_in_nb_ref);
+    } else {
+      r.instant = instant_at(o.time_s);
+    }
+    place(r.instant, &r.led_in_nb_ref, &r.swing, &r.led_dir_in_nb_ref);
+    r.led_yaw_in_nb_ref = nb_at[static_cast<std::size_t>(r.instant)].yaw + led->boresight_rad;
     r.pd_mount = det->mounted.mount;
     r.pd_yaw = det->mounted.boresight_rad;
     r.pd_dir = det->boresight;
@@ -833,7 +960,9 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     r.fov = pc->fov;
     r.cos_fov = pc->cos_fov;
     r.z = o.rss_w;
-    r.sigma = r.sigma_reading = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
+    // A mean of count readings: its own noise falls with their number (the odometry remainder,
+    // common to them, does not).
+    r.sigma = r.sigma_reading = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n)) / std::sqrt(static_cast<double>(o.count));
     p.rows.push_back(r);
   }
   // The odometry walk, zero at t_ref and growing backwards over the window's span T: mode j is
@@ -977,7 +1106,8 @@ void describe_window(const WindowEstimator::Prepared& prep, WindowEstimator::Res
   const int dim = prep.dim();
   res->nuisance_states = dim - 3;
   res->heading_prior_sigma = prep.prior_sigma;
-  res->observations_used = static_cast<int>(prep.rows.size());
+  res->observations_used = prep.readings;
+  res->rows = static_cast<int>(prep.rows.size());
   res->degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
 }
 

@@ -97,6 +97,18 @@ class WindowEstimator {
     int refined_starts = 8;
     // Readings with a predicted or measured value at or above this are saturated: dropped.
     double saturation_w = 1e300;
+    // > 0: the readings of each (detector, LED) pair within each bucket of this length (counted
+    // back from the reference time) are fitted as one row: their mean, its noise over
+    // sqrt(count), predicted as the mean of the model at two instants t_m -+ s (the mean and
+    // standard deviation of their times; exact for a light that changes quadratically in time,
+    // where the model at t_m alone errs by h'' s^2 / 2: up to 10 sigma for a multi-face receiver
+    // 3 m behind). What it gives up is the slope inside each bucket, a share ~(bucket / window)^2
+    // of the information (0.25 % for 50 ms of 1 s). Five readings at 100 Hz become one row of two
+    // points: each linearisation is 2.5-5 times cheaper. But a model error of delta sigmas per
+    // reading raises chi2 per degree of freedom by delta^2 per reading and by five times that per
+    // merged row, while a misweighted noise raises both alike: a fit-quality threshold on chi2 /
+    // dof means something else with merging. 0 (the default): every reading is a row.
+    double merge_readings_s = 0.0;
     // Karhunen-Loeve modes of the odometry walk carried as nuisance states (two each: x and y),
     // 0..4. The first k modes hold 81, 90, 93, 95 % of the walk's variance; the rest is added to
     // the readings' noise.
@@ -138,8 +150,9 @@ class WindowEstimator {
     // -2 ln(likelihood) up to a constant: chi2 plus the log of the noise the odometry remainder
     // adds (which depends on the state). Minima are ranked, and called ambiguous, by it.
     double cost = 0.0;
-    int observations_used = 0;
-    int degrees_of_freedom = 0;
+    int observations_used = 0;  // readings (merged ones counted each)
+    int rows = 0;               // residual rows fitted: fewer than observations_used when merged
+    int degrees_of_freedom = 0;  // rows plus prior rows less the states
     int evaluations = 0;
     std::vector<RelativeState> alternatives;  // other minima, best first (ambiguous outputs)
     // Information on the relative heading carried by the readings alone (the prior left out,
