@@ -88,7 +88,11 @@ struct WindowEstimator::Prepared {
     const DetectorModel* det;
   };
   std::vector<Reading> usable;  // prepare()'s buffer
-  std::vector<Pose2> nb_poses;  // prepare()'s: the neighbour's pose at each instant
+  struct NeighbourPose {
+    Pose2 pose;
+    Eigen::Matrix2d rotation;
+  };
+  std::vector<NeighbourPose> nb_poses;  // prepare()'s: the neighbour's pose at each instant
   int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
   int no = 0;          // odometry modes (two states each)
   bool odometry_remainder = false;  // some row's noise takes a remainder of the walk
@@ -222,8 +226,10 @@ struct RowPoint {
   const Eigen::Vector2d& swing;
 };
 
-double predict_point(const WindowEstimator::Prepared& p, const WindowEstimator::Prepared::Row& r, const RowPoint& pt,
-                     const StateTrig& st, GradRow* grad) {
+// Inlined into predict_row: a call per reading costs ~2 % of a window update.
+[[gnu::always_inline]] inline double predict_point(const WindowEstimator::Prepared& p,
+                                                   const WindowEstimator::Prepared::Row& r, const RowPoint& pt,
+                                                   const StateTrig& st, GradRow* grad) {
   const auto& is = (*st.at)[static_cast<std::size_t>(pt.instant)];
   const Eigen::Vector2d led_pos = pt.led_in_nb_ref + is.nb_shift + pt.swing * is.nb_dyaw;
   const Eigen::Vector2d led_rot = st.r_psi * led_pos;
@@ -888,14 +894,15 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
   p.rows.reserve(p.usable.size());
   p.instants.reserve(p.usable.size());
   // The neighbour's pose at each instant, for the LED geometry of its rows.
-  std::vector<Pose2>& nb_at = p.nb_poses;
+  std::vector<Prepared::NeighbourPose>& nb_at = p.nb_poses;
   // The instant at time t: one of the last two (a merged row's two points, shared by the pairs
   // of its bucket), else a new one.
   const auto instant_at = [&](double t) -> int {
     const int n = static_cast<int>(p.instants.size());
     for (int back = 1; back <= 2 && back <= n; ++back)
       if (p.instants[static_cast<std::size_t>(n - back)].time_s == t) return n - back;
-    nb_at.push_back(problem.neighbour_motion->relative_pose(t));
+    const Pose2 nb_pose = problem.neighbour_motion->relative_pose(t);
+    nb_at.push_back({nb_pose, nb_pose.rotation()});
     {
       const double o_time_s = t;
       const Pose2 eg = problem.ego_motion->relative_pose(o_time_s);
@@ -935,12 +942,11 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     Prepared::Row r;
     // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
     const auto place = [&](int instant, Eigen::Vector2d* led_pos, Eigen::Vector2d* swing, Eigen::Vector2d* led_dir) {
-      const Pose2& at = nb_at[static_cast<std::size_t>(instant)];
-      const Eigen::Matrix2d at_rot = at.rotation();
-      const Eigen::Vector2d mount = at_rot * led->mount;
-      *led_pos = at.position + mount;
+      const Prepared::NeighbourPose& at = nb_at[static_cast<std::size_t>(instant)];
+      const Eigen::Vector2d mount = at.rotation * led->mount;
+      *led_pos = at.pose.position + mount;
       *swing = perp(mount);
-      *led_dir = at_rot * pc->led_dir;
+      *led_dir = at.rotation * pc->led_dir;
     };
     if (o.time_spread_s > 0.0) {
       r.instant = instant_at(o.time_s - o.time_spread_s);
@@ -950,7 +956,7 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       r.instant = instant_at(o.time_s);
     }
     place(r.instant, &r.led_in_nb_ref, &r.swing, &r.led_dir_in_nb_ref);
-    r.led_yaw_in_nb_ref = nb_at[static_cast<std::size_t>(r.instant)].yaw + led->boresight_rad;
+    r.led_yaw_in_nb_ref = nb_at[static_cast<std::size_t>(r.instant)].pose.yaw + led->boresight_rad;
     r.pd_mount = det->mounted.mount;
     r.pd_yaw = det->mounted.boresight_rad;
     r.pd_dir = det->boresight;
