@@ -318,16 +318,18 @@ void robust(double r, double k, double* out, double* scale) {
   }
 }
 
+// The pose-only fit's relative step and cost tolerances (Eigen's xtol, ftol): 1 nm at 10 m when
+// it is the answer; 1 um when the full state's refinement follows, which stops at 1 um itself
+// (refine_with_nuisance).
+constexpr double kPoseTol = 1e-10, kPoseTolWithNuisance = 1e-7;
+
 // Residuals for Eigen's LM over the pose (x, y, heading) with the nuisance states at zero and
 // the heading prior's marginal: normalised readings through the Huber loss, and the prior. The
 // nuisance states join afterwards (refine_with_nuisance): they are small, nearly linear and
 // well constrained by their prior, and a 3-column QR per LM iteration is 5x cheaper than 7.
-//
 // Eigen's LM asks for the Jacobian at the point whose residuals it has just accepted: the
 // residuals' pass computes the gradients too (the reading's power, its costliest part, is the
 // same) and keeps them for that call, which then costs a copy.
-constexpr double kPoseTol = 1e-10, kPoseTolWithNuisance = 1e-7;
-
 struct PoseFunctor : Eigen::DenseFunctor<double> {
   const WindowEstimator::Prepared& p;
   double huber;
@@ -903,36 +905,33 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       if (p.instants[static_cast<std::size_t>(n - back)].time_s == t) return n - back;
     const Pose2 nb_pose = problem.neighbour_motion->relative_pose(t);
     nb_at.push_back({nb_pose, nb_pose.rotation()});
-    {
-      const double o_time_s = t;
-      const Pose2 eg = problem.ego_motion->relative_pose(o_time_s);
-      Prepared::Instant in;
-      in.time_s = o_time_s;
-      in.ego_rot_t = rot(-eg.yaw);
-      in.ego_pos = eg.position;
-      in.ego_yaw = eg.yaw;
-      in.ego_pos_jac.setZero();
-      in.ego_yaw_jac.setZero();
-      in.nb_pos_jac.setZero();
-      in.nb_yaw_jac.setZero();
-      if (p.ne > 0) {
-        const auto eg_jac = problem.ego_motion->relative_pose_jacobian(o_time_s);
-        for (int j = 0; j < p.ne; ++j) {
-          in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
-          in.ego_yaw_jac[j] = eg_jac(2, j);
-        }
+    const Pose2 eg = problem.ego_motion->relative_pose(t);
+    Prepared::Instant in;
+    in.time_s = t;
+    in.ego_rot_t = rot(-eg.yaw);
+    in.ego_pos = eg.position;
+    in.ego_yaw = eg.yaw;
+    in.ego_pos_jac.setZero();
+    in.ego_yaw_jac.setZero();
+    in.nb_pos_jac.setZero();
+    in.nb_yaw_jac.setZero();
+    if (p.ne > 0) {
+      const auto eg_jac = problem.ego_motion->relative_pose_jacobian(t);
+      for (int j = 0; j < p.ne; ++j) {
+        in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
+        in.ego_yaw_jac[j] = eg_jac(2, j);
       }
-      if (p.nn > 0) {
-        const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(o_time_s);
-        for (int j = 0; j < p.nn; ++j) {
-          in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
-          in.nb_yaw_jac[j] = nb_jac(2, j);
-        }
-      }
-      in.odometry_basis.setZero();
-      in.odometry_remainder = 0.0;
-      p.instants.push_back(in);
     }
+    if (p.nn > 0) {
+      const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(t);
+      for (int j = 0; j < p.nn; ++j) {
+        in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
+        in.nb_yaw_jac[j] = nb_jac(2, j);
+      }
+    }
+    in.odometry_basis.setZero();
+    in.odometry_remainder = 0.0;
+    p.instants.push_back(in);
     return n;
   };
   for (const Prepared::Reading& o : p.usable) {
@@ -1258,8 +1257,6 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     PoseFunctor f(prep, options_.huber_threshold);
     Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
     lm.setMaxfev(options_.max_function_evaluations);
-    // Relative step and cost change: 1 nm at 10 m when this is the answer; 1 um when the full
-    // state's refinement follows, which stops at 1 um itself (refine_with_nuisance).
     const double tol = dim > 3 ? kPoseTolWithNuisance : kPoseTol;
     lm.setXtol(tol);
     lm.setFtol(tol);
