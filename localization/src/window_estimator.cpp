@@ -437,6 +437,8 @@ void linearise(const WindowEstimator::Prepared& p, const StateVec& x, double hub
 // heading polynomials' states): undamped Gauss-Newton steps overshoot along it, and halving
 // them stalls short of the minimum. A trial is linearised as it is evaluated: most are taken,
 // and their normal equations are the next iteration's.
+constexpr double kRefineConvergedSigmas = 1e-3;
+
 StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, double huber, int* evaluations) {
   constexpr int kMaxIterations = 30;
   constexpr double kMinDamping = 1e-9, kMaxDamping = 1e9;
@@ -464,7 +466,11 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
       linearise(p, trial, huber, &trial_at);
       ++*evaluations;
       if (trial_at.cost < at.cost) {
-        converged = at.cost - trial_at.cost <= 1e-12 * at.cost;  // nothing left to gain
+        // Nothing left to gain, or a step below kRefineConvergedSigmas of the fit's own standard
+        // deviation (its information metric): Gauss-Newton contracts by 0.02-0.07 per step here,
+        // so what such a step leaves is ~1e-4 sd (track() stops at 1e-2).
+        const double step_sd = std::sqrt(std::max(0.0, delta.dot(at.h * delta)));
+        converged = at.cost - trial_at.cost <= 1e-12 * at.cost || step_sd <= kRefineConvergedSigmas;
         x = trial;
         std::swap(at, trial_at);
         damping = std::max(kMinDamping, damping / 10.0);
