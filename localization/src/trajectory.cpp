@@ -68,7 +68,9 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
     Segment& seg = segments_[i];
     const Eigen::Vector2d chord = positions_[i + 1] - positions_[i];
     seg.length = chord.norm();
-    seg.chord_rotation = Pose2{Eigen::Vector2d::Zero(), seg.length > 0.0 ? std::atan2(chord.y(), chord.x()) : 0.0}.rotation();
+    // The rotation taking x onto the chord: its columns are the chord's direction and its normal.
+    const Eigen::Vector2d along = seg.length > 0.0 ? Eigen::Vector2d(chord / seg.length) : Eigen::Vector2d::UnitX();
+    seg.chord_rotation << along.x(), -along.y(), along.y(), along.x();
     seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
     seg.half_sin = std::sin(0.5 * seg.dpsi);
     seg.half_cos = std::cos(0.5 * seg.dpsi);
