@@ -270,96 +270,6 @@ TEST(WindowNoisy, EmpiricalCovarianceMatchesReportedCovarianceAndTheBound) {
   EXPECT_LT(mean.norm(), 4.0 * std::sqrt(bound.trace() / kDraws));
 }
 
-// The scene of WindowNoisy: a leader gap_m ahead nose to tail, 0.8 m to the left, 3 deg of
-// relative heading, both at highway-like speeds with slight turns.
-Scene leader_ahead_scene(double gap_m) {
-  Scene s;
-  s.ego = testing::car_with_front_receiver(1, false);
-  s.neighbour = testing::car_with_tail_lights(2);
-  s.ego_motion = Motion{{0, 0}, 0.3, 12.0, 0.05};
-  const Pose2 e_ref = s.ego_motion.at(s.t_ref);
-  Motion nb{{0, 0}, 0.0, 11.0, -0.02};
-  nb.yaw0 = e_ref.yaw + deg_to_rad(3) + 0.02 * s.t_ref;
-  nb.p0 = e_ref.to_world(Eigen::Vector2d(4.5 + gap_m, 0.8)) - nb.at(s.t_ref).position;
-  s.neighbour_motion = nb;
-  return s;
-}
-
-// ---- Merged readings (Options::merge_readings_s) ----
-
-// The service's bucket: 50 ms, five readings at 100 Hz.
-constexpr double kMergeBucketS = 0.05;
-// Noiseless, the merged model errs by the light's curvature in time inside a bucket: relative
-// (relative speed x bucket / range)^2 / 8, ~1e-5 at most for these scenes (3-20 m, relative
-// speed up to 2 m/s and yaw rates up to 0.2 rad/s). That is far below the noise: the position
-// must stay within 5 % of the bound's standard deviation at the truth.
-constexpr double kMergeNoiselessTolSd = 0.05;
-// With noise the two fits see different statistics of the same readings (the means drop the
-// slope inside each bucket, ~(bucket / window)^2 = 0.25 % of the information): their estimates
-// differ by ~0.05 sd. 0.2 sd (RMS over the draws) is four times that.
-constexpr double kMergeNoisyRmsTolSd = 0.2;
-// The bound loses that share of information: its variance grows by ~0.25 %; 2 % allowed.
-constexpr double kMergeBoundTolRel = 0.02;
-
-TEST(WindowMergedReadings, NoiselessFitsStayFarInsideTheNoise) {
-  Rng rng(31);
-  WindowEstimator::Options merged;
-  merged.merge_readings_s = kMergeBucketS;
-  int solved = 0;
-  double worst_sd = 0.0;
-  for (int i = 0; i < 200; ++i) {
-    const Scene s = random_following_scene(rng, i % 2 == 1);
-    auto obs = s.observations();
-    if (obs.size() < 20) continue;
-    const RelativeState truth = s.truth();
-    Fit fit(s, std::move(obs), truth.heading, deg_to_rad(0.5));
-    const WindowEstimator est(s.ego, testing::default_noise_night(), merged);
-    const auto r = est.estimate(fit.problem, {truth});
-    ASSERT_TRUE(r.status == WindowEstimator::Status::ok || r.status == WindowEstimator::Status::ambiguous)
-        << i << ": " << to_string(r.status) << " " << r.message;
-    EXPECT_EQ(r.observations_used, static_cast<int>(fit.problem.observations.size())) << "every reading counted once";
-    const WindowEstimator exact(s.ego, testing::default_noise_night());
-    const double sd = std::sqrt(exact.crlb(fit.problem, truth).topLeftCorner<2, 2>().trace());
-    const double err_sd = (r.state.position - truth.position).norm() / sd;
-    worst_sd = std::max(worst_sd, err_sd);
-    ASSERT_LE(err_sd, kMergeNoiselessTolSd) << "scene " << i << ": error " << (r.state.position - truth.position).norm()
-                                            << " m, bound sd " << sd << " m";
-    ++solved;
-  }
-  std::printf("merged readings, noiseless: %d scenes, worst error %.3g of the bound's sd\n", solved, worst_sd);
-  EXPECT_GT(solved, 100);
-}
-
-TEST(WindowMergedReadings, NoisyFitsAndTheBoundAgreeWithEveryReadingAsARow) {
-  Rng rng(32);
-  const Scene s = leader_ahead_scene(8.0);
-  const RelativeState truth = s.truth();
-  const auto noise = testing::default_noise_night();
-  WindowEstimator::Options merged_options;
-  merged_options.merge_readings_s = kMergeBucketS;
-  const WindowEstimator exact(s.ego, noise), merged(s.ego, noise, merged_options);
-  const double prior_sigma = deg_to_rad(0.3);
-  Fit truth_fit(s, s.observations(), truth.heading, prior_sigma);
-  const double bound_exact = exact.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
-  const double bound_merged = merged.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
-  EXPECT_NEAR(bound_merged / bound_exact, 1.0, kMergeBoundTolRel);
-  EXPECT_GE(bound_merged, bound_exact * (1.0 - 1e-9)) << "merging cannot add information";
-  constexpr int kDraws = 200;
-  double sum_sq = 0.0;
-  for (int i = 0; i < kDraws; ++i) {
-    Fit fit(s, s.observations(&noise, &rng), truth.heading, prior_sigma);
-    const auto a = exact.estimate(fit.problem, {truth});
-    const auto b = merged.estimate(fit.problem, {truth});
-    ASSERT_EQ(a.status, WindowEstimator::Status::ok) << a.message;
-    ASSERT_EQ(b.status, WindowEstimator::Status::ok) << b.message;
-    sum_sq += (a.state.position - b.state.position).squaredNorm();
-  }
-  const double rms_sd = std::sqrt(sum_sq / kDraws / bound_exact);
-  std::printf("merged readings, noisy: estimates differ by %.3g sd (RMS), bound variance ratio %.4f\n", rms_sd,
-              bound_merged / bound_exact);
-  EXPECT_LE(rms_sd, kMergeNoisyRmsTolSd);
-}
-
 // ---- Snapshot modes ----
 
 // A leader ahead of a follower with a front receiver: gap_m nose to tail and 0.8 m to the left at
@@ -578,6 +488,81 @@ INSTANTIATE_TEST_SUITE_P(
                       OdometryCase{"MultifaceBothTurningMerged", true, 0.3, 0.25, 8.0, 12.0, 1.25, false, 0.05},
                       OdometryCase{"MultifaceQueueCreepingMerged", true, 0.0, 0.0, 3.0, 1.0, 2.2, true, 0.05, 0.3}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// ---- Merged readings (Options::merge_readings_s) ----
+
+// The service's bucket: 50 ms, five readings at 100 Hz.
+constexpr double kMergeBucketS = 0.05;
+// Noiseless, the merged model errs by the light's curvature in time inside a bucket: relative
+// (relative speed x bucket / range)^2 / 8, ~1e-5 at most for these scenes (3-20 m, relative
+// speed up to 2 m/s and yaw rates up to 0.2 rad/s). That is far below the noise: the position
+// must stay within 5 % of the bound's standard deviation at the truth.
+constexpr double kMergeNoiselessTolSd = 0.05;
+// With noise the two fits see different statistics of the same readings (the means drop the
+// slope inside each bucket, ~(bucket / window)^2 = 0.25 % of the information): their estimates
+// differ by ~0.05 sd. 0.2 sd (RMS over the draws) is four times that.
+constexpr double kMergeNoisyRmsTolSd = 0.2;
+// The bound loses that share of information: its variance grows by ~0.25 %; 2 % allowed.
+constexpr double kMergeBoundTolRel = 0.02;
+
+TEST(WindowMergedReadings, NoiselessFitsStayFarInsideTheNoise) {
+  Rng rng(31);
+  WindowEstimator::Options merged;
+  merged.merge_readings_s = kMergeBucketS;
+  int solved = 0;
+  double worst_sd = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const Scene s = random_following_scene(rng, i % 2 == 1);
+    auto obs = s.observations();
+    if (obs.size() < 20) continue;
+    const RelativeState truth = s.truth();
+    Fit fit(s, std::move(obs), truth.heading, deg_to_rad(0.5));
+    const WindowEstimator est(s.ego, testing::default_noise_night(), merged);
+    const auto r = est.estimate(fit.problem, {truth});
+    ASSERT_TRUE(r.status == WindowEstimator::Status::ok || r.status == WindowEstimator::Status::ambiguous)
+        << i << ": " << to_string(r.status) << " " << r.message;
+    EXPECT_EQ(r.observations_used, static_cast<int>(fit.problem.observations.size())) << "every reading counted once";
+    const WindowEstimator exact(s.ego, testing::default_noise_night());
+    const double sd = std::sqrt(exact.crlb(fit.problem, truth).topLeftCorner<2, 2>().trace());
+    const double err_sd = (r.state.position - truth.position).norm() / sd;
+    worst_sd = std::max(worst_sd, err_sd);
+    ASSERT_LE(err_sd, kMergeNoiselessTolSd) << "scene " << i << ": error " << (r.state.position - truth.position).norm()
+                                            << " m, bound sd " << sd << " m";
+    ++solved;
+  }
+  std::printf("merged readings, noiseless: %d scenes, worst error %.3g of the bound's sd\n", solved, worst_sd);
+  EXPECT_GT(solved, 100);
+}
+
+TEST(WindowMergedReadings, NoisyFitsAndTheBoundAgreeWithEveryReadingAsARow) {
+  Rng rng(32);
+  const Scene s = leader_ahead(false, 12.0, 0.05, 11.0, -0.02, 8.0);  // WindowNoisy's scene
+  const RelativeState truth = s.truth();
+  const auto noise = testing::default_noise_night();
+  WindowEstimator::Options merged_options;
+  merged_options.merge_readings_s = kMergeBucketS;
+  const WindowEstimator exact(s.ego, noise), merged(s.ego, noise, merged_options);
+  const double prior_sigma = deg_to_rad(0.3);
+  Fit truth_fit(s, s.observations(), truth.heading, prior_sigma);
+  const double bound_exact = exact.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
+  const double bound_merged = merged.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
+  EXPECT_NEAR(bound_merged / bound_exact, 1.0, kMergeBoundTolRel);
+  EXPECT_GE(bound_merged, bound_exact * (1.0 - 1e-9)) << "merging cannot add information";
+  constexpr int kDraws = 200;
+  double sum_sq = 0.0;
+  for (int i = 0; i < kDraws; ++i) {
+    Fit fit(s, s.observations(&noise, &rng), truth.heading, prior_sigma);
+    const auto a = exact.estimate(fit.problem, {truth});
+    const auto b = merged.estimate(fit.problem, {truth});
+    ASSERT_EQ(a.status, WindowEstimator::Status::ok) << a.message;
+    ASSERT_EQ(b.status, WindowEstimator::Status::ok) << b.message;
+    sum_sq += (a.state.position - b.state.position).squaredNorm();
+  }
+  const double rms_sd = std::sqrt(sum_sq / kDraws / bound_exact);
+  std::printf("merged readings, noisy: estimates differ by %.3g sd (RMS), bound variance ratio %.4f\n", rms_sd,
+              bound_merged / bound_exact);
+  EXPECT_LE(rms_sd, kMergeNoisyRmsTolSd);
+}
 
 TEST(WindowSnapshot, LightClusterLocalizesFromOneInstantAndItsCovarianceIsSeed002sJacobianCovariance) {
   Scene s;
