@@ -98,10 +98,10 @@ class TwoSampleSolver {
   // The range change at which solve_range_change's mirror pair merges at the maximum of the
   // angular gain: beyond it (|eps| larger, same sign) the readings ask for more light than any
   // bearing gives at d2 = eps / (1 - sqrt((P2-N)/(P1-N))), and there is no solution. Its sign is
-  // that of the RSS decrease (receding: positive). nullopt when solve_range_change would fail for
-  // every eps: a non-finite reading or sample-2 yaw, an RSS at or below the noise offset, equal RSS, or no bearing
-  // facing both the LED and the photodiode. The other filters (range limits, field of view) may
-  // refuse an eps inside this edge as well.
+  // that of the RSS decrease (receding: positive). nullopt when solve_range_change would fail
+  // for every eps: a non-finite reading or sample-2 yaw, an RSS at or below the noise offset,
+  // equal RSS, or no bearing facing both the LED and the photodiode. The other filters (range
+  // limits, field of view) may refuse an eps inside this edge as well.
   std::optional<double> max_range_change(const TwoSampleMeasurement& m) const;
 
  private:
