@@ -82,11 +82,12 @@ constexpr double kRangeChangeConvergenceM = 1e-9;
 // The secant step on the fixed point may go at most this many times as far as the plain step:
 // a contraction f' up to 0.9 (the plain iteration's rate here is ~0.2, so 1 / (1 - f') ~ 1.25).
 constexpr double kSecantMaxStretch = 10.0;
-// A fixed point past the largest range change the readings allow lies on that edge, found by
-// bisection to 1 um: near the edge the position moves with the square root of the range change's
+// A fixed point past the largest range change the readings allow lies on that edge, located to
+// 1 um: by one solve just inside TwoSampleSolver::max_range_change when that edge is the cause,
+// else by bisection. Near the edge the position moves with the square root of the range change's
 // distance to it, so a micrometre leaves about a millimetre, against the closed form's model error
-// of centimetres to metres in traffic (RangeChangePairsInStraightFollowing...). Bisecting to 1 nm
-// took 60 % of the service's range-change solves. At most 40 halvings of |delta| (a few metres).
+// of centimetres to metres in traffic (RangeChangePairsInStraightFollowing...). At most 40
+// halvings of |delta| (a few metres).
 constexpr double kRangeChangeEdgeM = 1e-6;
 constexpr int kRangeChangeBisections = 40;
 // 0.97^30 = 0.4: first guesses down to |delta| cos(66 deg), far beyond max_range_change_bearing_rad
