@@ -78,6 +78,16 @@ struct WindowEstimator::Prepared {
   };
   std::vector<Row> rows;
   int readings = 0;    // the readings the rows stand for (several per row when merged)
+  // Merged rows (Options::merge_readings_s) keep the chi-square a statistic of the readings:
+  // inside each bucket, the readings' deviations from their mean, slope and curvature in time
+  // (orthogonal polynomials of their times) are noise alone whatever the state. within_chi2 is
+  // their sum of squares over one reading's variance, the shares of the slope and curvature
+  // imputed (merge_readings), and within_dof its degrees of freedom: a bucket of five keeps its
+  // five. A model error of delta sigmas per reading then raises chi2 / dof by ~delta^2 and a
+  // misweighted noise by its factor squared, as without merging (the merged rows alone would show
+  // the first five times as strongly), and so does a prior's residual.
+  double within_chi2 = 0.0;
+  int within_dof = 0;
   // A usable reading (or the mean of several: Options::merge_readings_s) and its pair's constants.
   struct Reading {
     double time_s, rss_w;
@@ -86,6 +96,10 @@ struct WindowEstimator::Prepared {
     int pair;  // index into prepare()'s pair constants
     const MountedEmitter* led;
     const DetectorModel* det;
+    // Merged: sum of the squared deviations of the readings from their mean (beyond their
+    // slope and curvature in time, whose shares are imputed) [W^2] and its degrees of freedom.
+    double scatter_w2 = 0.0;
+    int scatter_dof = 0;
   };
   std::vector<Reading> usable;  // prepare()'s buffer
   struct NeighbourPose {
@@ -376,8 +390,10 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
   }
 };
 
-// Robust cost (sum of 2 rho over the readings, plus the prior's squares) at a full state.
-double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber) {
+// Robust cost (sum of 2 rho over the rows, plus the prior's squares) at a full state; with
+// `within`, plus what merged rows leave of their readings (Prepared::within_chi2): with an
+// infinite huber, the readings' chi-square.
+double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber, bool within = false) {
   const StateTrig st(x, p);
   double c = 0.0;
   for (const auto& r : p.rows) {
@@ -386,7 +402,7 @@ double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double
     c += out * out;
   }
   if (p.prior_rows() > 0) c += prior_residuals(p, x).squaredNorm();
-  return c;
+  return within ? c + p.within_chi2 : c;
 }
 
 // Adds the prior's information and gradient to normal equations of the full state at x;
@@ -526,7 +542,7 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
   jac.resize(m, n);
   res.resize(m);
   scale.resize(m);
-  double chi2 = 0.0, log_det = 0.0;
+  double chi2 = p.within_chi2, log_det = 0.0;
   bool robust_rows = false;
   const StateTrig st(x, p);
   GradRow g;
@@ -798,29 +814,73 @@ void WindowEstimator::Prepared::reset() {
 namespace {
 // Options::merge_readings_s: the readings of one (detector, LED) pair in each bucket of that
 // length (counted back from the reference time) become their mean, at their mean time with the
-// spread of their times. The readings must come in time order; the result is in time order
-// again (pairs of one bucket that share their times share the mean and spread, hence instants).
+// spread of their times, and what the mean leaves of them (Reading::scatter_w2). The
+// readings must come in time order; the result is in time order again (pairs of one bucket that
+// share their times share the mean and spread, hence instants).
 void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::Prepared::Reading>* readings) {
+  using Reading = WindowEstimator::Prepared::Reading;
   struct Open {
     int pair;
     double bucket;  // floor((t_ref - t) / bucket_s), as a double: any finite time is valid input
-    double dt_sum, dt2_sum, rss_sum;  // times relative to the first reading's
+    double dt_sum, rss_sum;  // times relative to the first reading's
     int count;
-    const WindowEstimator::Prepared::Reading* first;
+    std::size_t first, last;  // the bucket's readings lie in [first, last] of *readings
   };
+  const std::vector<Reading>& in = *readings;
   std::vector<Open> open;
-  std::vector<WindowEstimator::Prepared::Reading> out;
-  out.reserve(readings->size());
+  std::vector<Reading> out;
+  out.reserve(in.size());
   const auto close = [&](const Open& a) {
-    WindowEstimator::Prepared::Reading m = *a.first;
-    const double mean_dt = a.dt_sum / a.count;
-    m.time_s = a.first->time_s + mean_dt;
-    m.time_spread_s = std::sqrt(std::max(0.0, a.dt2_sum / a.count - mean_dt * mean_dt));
-    m.rss_w = a.rss_sum / a.count;
+    Reading m = in[a.first];
+    const double t0 = m.time_s, mean_dt = a.dt_sum / a.count, mean_z = a.rss_sum / a.count;
+    // Centred times d and readings e of the bucket: the moments of its orthogonal polynomials
+    // 1, d and q = d^2 - mean(d^2) - (S3 / S2) d, and the readings' projections on them.
+    double s2 = 0.0, s3 = 0.0, s4 = 0.0, de = 0.0, d2e = 0.0, ee = 0.0;
+    for (std::size_t i = a.first; i <= a.last; ++i) {
+      if (in[i].pair != a.pair) continue;
+      const double d = in[i].time_s - t0 - mean_dt, e = in[i].rss_w - mean_z;
+      s2 += d * d;
+      s3 += d * d * d;
+      s4 += d * d * d * d;
+      de += d * e;
+      d2e += d * d * e;
+      ee += e * e;
+    }
+    m.time_s = t0 + mean_dt;
+    m.time_spread_s = std::sqrt(s2 / a.count);
+    m.rss_w = mean_z;
     m.count = a.count;
+    m.scatter_w2 = ee;
+    m.scatter_dof = a.count - 1;
+    // Times that spread by less than 1 ns have no slope (one instant, or rounding).
+    if (m.time_spread_s > 1e-9) {
+      // The slope and curvature in time are left out: in the demo's SUMO traffic the model's
+      // slope differed from the readings' by many times their noise (inside 50 ms the relative
+      // path is the matcher's interpolated odometry, bent by its walk; every reading a row, that
+      // is part of what each reading's noise takes as the walk's remainder). Their share of the
+      // noise is counted at the rest's mean, so that a bucket keeps its degrees of freedom; with
+      // only one or two left (four readings or fewer) it gives up theirs instead.
+      m.scatter_w2 -= de * de / s2;
+      --m.scatter_dof;
+      const double qq = s4 - s2 * s2 / a.count - s3 * s3 / s2;  // |q|^2
+      if (a.count >= 3 && qq > 1e-9 * s2 * s2 / a.count) {
+        const double qe = d2e - s3 / s2 * de;  // q . e (e sums to zero)
+        m.scatter_w2 -= qe * qe / qq;
+        --m.scatter_dof;
+      }
+      if (m.scatter_dof >= 2) {
+        const int given_up = a.count - 1 - m.scatter_dof;
+        m.scatter_w2 *= static_cast<double>(m.scatter_dof + given_up) / m.scatter_dof;
+        m.scatter_dof += given_up;
+      }
+    } else {
+      m.time_spread_s = 0.0;
+    }
+    m.scatter_w2 = std::max(0.0, m.scatter_w2);
     out.push_back(m);
   };
-  for (const auto& r : *readings) {
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Reading& r = in[i];
     const double bucket = std::floor((t_ref - r.time_s) / bucket_s);
     auto it = std::find_if(open.begin(), open.end(), [&](const Open& a) { return a.pair == r.pair; });
     if (it != open.end() && !(it->bucket == bucket)) {
@@ -828,13 +888,12 @@ void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::
       open.erase(it);
       it = open.end();
     }
-    if (it == open.end()) open.push_back({r.pair, bucket, 0.0, 0.0, r.rss_w, 1, &r});
+    if (it == open.end()) open.push_back({r.pair, bucket, 0.0, r.rss_w, 1, i, i});
     else {
-      const double dt = r.time_s - it->first->time_s;
-      it->dt_sum += dt;
-      it->dt2_sum += dt * dt;
+      it->dt_sum += r.time_s - in[it->first].time_s;
       it->rss_sum += r.rss_w;
       ++it->count;
+      it->last = i;
     }
   }
   for (const auto& a : open) close(a);
@@ -843,7 +902,7 @@ void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::
 }
 }  // namespace
 
-void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty) const {
+void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty, bool merge) const {
   p.reset();
   if (!problem.neighbour || !problem.ego_motion || !problem.neighbour_motion) {
     *why_empty = "window problem without neighbour configuration or motion";
@@ -898,7 +957,7 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pc - pairs.begin()), led, det});
   }
   p.readings = static_cast<int>(p.usable.size());
-  if (options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p.usable);
+  if (merge && options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p.usable);
   p.rows.reserve(p.usable.size());
   p.instants.reserve(p.usable.size());
   // The neighbour's pose at each instant, for the LED geometry of its rows.
@@ -973,7 +1032,12 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     r.z = o.rss_w;
     // A mean of count readings: its own noise falls with their number (the odometry remainder,
     // common to them, does not).
-    r.sigma = r.sigma_reading = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n)) / std::sqrt(static_cast<double>(o.count));
+    const double one_sigma = det->noise.sigma_w(std::max(0.0, o.rss_w - r.n));
+    r.sigma = r.sigma_reading = one_sigma / std::sqrt(static_cast<double>(o.count));
+    if (o.count > 1) {
+      p.within_chi2 += o.scatter_w2 / (one_sigma * one_sigma);
+      p.within_dof += o.scatter_dof;
+    }
     p.rows.push_back(r);
   }
   // The odometry walk, zero at t_ref and growing backwards over the window's span T: mode j is
@@ -1058,7 +1122,7 @@ double WindowEstimator::predict(const WindowProblem& problem, const RssObservati
 Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const RelativeState& truth) const {
   std::string why;
   Prepared p;
-  prepare(problem, p, &why);
+  prepare(problem, p, &why, /*merge=*/false);
   const StateVec x = state_vector(truth, p.dim());
   // The bound uses the noise at the true reading, not at the (noisy) measured one.
   const StateTrig st(x, p);
@@ -1119,7 +1183,7 @@ void describe_window(const WindowEstimator::Prepared& prep, WindowEstimator::Res
   res->heading_prior_sigma = prep.prior_sigma;
   res->observations_used = prep.readings;
   res->rows = static_cast<int>(prep.rows.size());
-  res->degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.prior_rows() - dim;
+  res->degrees_of_freedom = static_cast<int>(prep.rows.size()) + prep.within_dof + prep.prior_rows() - dim;
 }
 
 }  // namespace
@@ -1296,7 +1360,7 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     // A nearer pose has larger gradients and so more remainder noise, which would lower its
     // chi-square by itself: the minima are ranked by the likelihood, the noise's size included.
     add_odometry_remainder(&prep, x);
-    const double chi2 = robust_cost(prep, x, kNoLoss);
+    const double chi2 = robust_cost(prep, x, kNoLoss, /*within=*/true);
     const double cost = chi2 + noise_log_determinant(prep);
     const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) { return same_minimum(m.x, x); });
     if (same == minima.end()) minima.push_back({x, chi2, cost, pm.converged});

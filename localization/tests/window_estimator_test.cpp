@@ -411,6 +411,11 @@ struct OdometryCase {
   // merging: the remainder counted once per 50 ms instead of once per reading).
   double merge_s = 0.0;
   double chi2_tol = 0.15;
+  // Merged, the reported variance over the readings' bound (crlb: every reading a row) may reach
+  // this. 1.1 as unmerged, except in the queue: there the bound counts the remainder once per
+  // reading as if independent, the merged fit once per bucket, and reports 2.3x the bound (its
+  // spread is 1.37x the unmerged fit's, which reports 2.7x too little).
+  double merged_report_over_bound_max = 1.10;
 };
 
 class WindowOdometryNoise : public ::testing::TestWithParam<OdometryCase> {};
@@ -464,8 +469,13 @@ TEST_P(WindowOdometryNoise, FitExplainsTheReadingsAndReportsItsSpread) {
   for (const auto& e : errors) emp += (e - mean) * (e - mean).transpose() / (kDraws - 1);
   std::printf("%s: bound trace %.4g m^2, reported %.4g, empirical %.4g, bias %.3g m, chi2/dof %.3f (exact odometry %.3f)\n",
               c.name, bound.trace(), reported.trace(), emp.trace(), mean.norm(), chi2_per_dof, exact_chi2_per_dof);
-  // The report is the bound's formula at the estimate (WindowNoisy's 10 %).
-  EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
+  // The report is the bound's formula at the estimate (WindowNoisy's 10 %); merged, of the means.
+  if (c.merge_s == 0.0) {
+    EXPECT_NEAR(reported.trace() / bound.trace(), 1.0, 0.10);
+  } else {
+    EXPECT_GT(reported.trace() / bound.trace(), 0.9);
+    EXPECT_LT(reported.trace() / bound.trace(), c.merged_report_over_bound_max);
+  }
   EXPECT_LT(emp.trace() / reported.trace(), c.max_spread_over_reported);
   EXPECT_GT(emp.trace() / reported.trace(), 0.75);  // and not pessimistic beyond the 400 draws' spread
   EXPECT_LT(mean.norm(), 4.0 * std::sqrt(emp.trace() / kDraws));  // no bias beyond 4 standard errors
@@ -486,7 +496,7 @@ INSTANTIATE_TEST_SUITE_P(
                       OdometryCase{"MultifaceQueueCreeping", true, 0.0, 0.0, 3.0, 1.0, 4.0, true},
                       OdometryCase{"SinglePhotodiodeFollowingMerged", false, 0.0, 0.0, 8.0, 12.0, 1.25, false, 0.05},
                       OdometryCase{"MultifaceBothTurningMerged", true, 0.3, 0.25, 8.0, 12.0, 1.25, false, 0.05},
-                      OdometryCase{"MultifaceQueueCreepingMerged", true, 0.0, 0.0, 3.0, 1.0, 2.2, true, 0.05, 0.3}),
+                      OdometryCase{"MultifaceQueueCreepingMerged", true, 0.0, 0.0, 3.0, 1.0, 2.2, true, 0.05, 0.3, 2.5}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // ---- Merged readings (Options::merge_readings_s) ----
@@ -502,7 +512,8 @@ constexpr double kMergeNoiselessTolSd = 0.05;
 // slope inside each bucket, ~(bucket / window)^2 = 0.25 % of the information): their estimates
 // differ by ~0.05 sd. 0.2 sd (RMS over the draws) is four times that.
 constexpr double kMergeNoisyRmsTolSd = 0.2;
-// The bound loses that share of information: its variance grows by ~0.25 %; 2 % allowed.
+// The merged fit loses that share of information: its reported variance grows by ~0.25 %; 2 %
+// allowed.
 constexpr double kMergeBoundTolRel = 0.02;
 
 TEST(WindowMergedReadings, NoiselessFitsStayFarInsideTheNoise) {
@@ -544,12 +555,12 @@ TEST(WindowMergedReadings, NoisyFitsAndTheBoundAgreeWithEveryReadingAsARow) {
   const WindowEstimator exact(s.ego, noise), merged(s.ego, noise, merged_options);
   const double prior_sigma = deg_to_rad(0.3);
   Fit truth_fit(s, s.observations(), truth.heading, prior_sigma);
-  const double bound_exact = exact.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
-  const double bound_merged = merged.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
-  EXPECT_NEAR(bound_merged / bound_exact, 1.0, kMergeBoundTolRel);
-  EXPECT_GE(bound_merged, bound_exact * (1.0 - 1e-9)) << "merging cannot add information";
+  const double bound = exact.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
+  const double merged_bound = merged.crlb(truth_fit.problem, truth).topLeftCorner<2, 2>().trace();
+  EXPECT_EQ(merged_bound, bound)
+      << "the bound is the readings', whatever the fit merges";
   constexpr int kDraws = 200;
-  double sum_sq = 0.0;
+  double sum_sq = 0.0, reported_exact = 0.0, reported_merged = 0.0;
   for (int i = 0; i < kDraws; ++i) {
     Fit fit(s, s.observations(&noise, &rng), truth.heading, prior_sigma);
     const auto a = exact.estimate(fit.problem, {truth});
@@ -557,12 +568,93 @@ TEST(WindowMergedReadings, NoisyFitsAndTheBoundAgreeWithEveryReadingAsARow) {
     ASSERT_EQ(a.status, WindowEstimator::Status::ok) << a.message;
     ASSERT_EQ(b.status, WindowEstimator::Status::ok) << b.message;
     sum_sq += (a.state.position - b.state.position).squaredNorm();
+    reported_exact += a.covariance.topLeftCorner<2, 2>().trace() / kDraws;
+    reported_merged += b.covariance.topLeftCorner<2, 2>().trace() / kDraws;
   }
-  const double rms_sd = std::sqrt(sum_sq / kDraws / bound_exact);
-  std::printf("merged readings, noisy: estimates differ by %.3g sd (RMS), bound variance ratio %.4f\n", rms_sd,
-              bound_merged / bound_exact);
+  const double rms_sd = std::sqrt(sum_sq / kDraws / bound);
+  std::printf("merged readings, noisy: estimates differ by %.3g sd (RMS), reported variance ratio %.4f\n", rms_sd,
+              reported_merged / reported_exact);
   EXPECT_LE(rms_sd, kMergeNoisyRmsTolSd);
+  EXPECT_NEAR(reported_merged / reported_exact, 1.0, kMergeBoundTolRel);
+  EXPECT_GE(reported_merged, reported_exact * (1.0 - 1e-4)) << "merging cannot add information";
 }
+
+// The chi-square of merged rows is a statistic of the readings (Prepared::within_*): what
+// fit-quality tests (chi2 / dof against a threshold) conclude must not depend on merging. Three
+// kinds of window, each fitted both ways from the truth over kChi2Draws noisy draws:
+// - right weights and claims: chi2 / dof near 1 both ways (its mean over the draws is within
+//   ~0.02 of 1 for ~200 degrees of freedom per window, plus the model's remainder);
+// - the day's receiver noise weighted as the night's: a misweight, which must raise the
+//   statistic by the same factor both ways;
+// - one LED's power claimed too high: a model error the fit cannot absorb, which raises each
+//   reading's residual by delta sigmas, hence chi2 / dof by ~delta^2 both ways (a bucket keeps its
+//   five degrees of freedom). Merged rows alone would raise it by 5 delta^2 per row of five.
+struct MergedChi2Case {
+  const char* name;
+  bool multiface;
+};
+class WindowMergedChi2 : public ::testing::TestWithParam<MergedChi2Case> {};
+
+constexpr int kChi2Draws = 60;
+// Right weights: the mean chi2 / dof of either fit within this of 1.
+constexpr double kChi2RightTol = 0.08;
+// A misweight: the merged statistic within this factor of the unmerged one.
+constexpr double kChi2MisweightTolRel = 0.10;
+// A model error: its excess over 1, merged over unmerged, in this range: 1 for an error constant
+// inside each bucket; 1.14-1.16 measured (what the error changes inside a bucket is not seen
+// merged, and that share of the degrees of freedom is imputed); 5 without the readings' own
+// statistic.
+constexpr double kChi2ModelExcessMin = 0.9, kChi2ModelExcessMax = 1.25;
+
+TEST_P(WindowMergedChi2, FitQualityMeansTheSameWithAndWithoutMerging) {
+  const MergedChi2Case c = GetParam();
+  const Scene s = leader_ahead(c.multiface, 12.0, 0.05, 11.0, -0.02, 8.0);
+  const RelativeState truth = s.truth();
+  const auto night = testing::default_noise_night();
+  ShotThermalParams day = night;
+  day.background_current_a = ShotThermalParams::day().background_current_a;
+  WindowEstimator::Options merged_options;
+  merged_options.merge_readings_s = kMergeBucketS;
+  const WindowEstimator exact(s.ego, night), merged(s.ego, night, merged_options);
+  VehicleConfig overclaimed = s.neighbour;
+  // One light's power only: both claimed high would be taken for a nearer neighbour.
+  overclaimed.emitters.front().emitter.power_w *= 1.05;
+  struct Kind {
+    const char* name;
+    const ShotThermalParams* data_noise;
+    const VehicleConfig* claimed;
+    double exact = 0.0, merged = 0.0;  // mean chi2 / dof
+  };
+  std::vector<Kind> kinds{{"right", &night, &s.neighbour}, {"day weighted as night", &day, &s.neighbour},
+                          {"one light's power claimed high", &night, &overclaimed}};
+  Rng rng(33);
+  for (auto& k : kinds) {
+    for (int i = 0; i < kChi2Draws; ++i) {
+      Fit fit(s, s.observations(k.data_noise, &rng), truth.heading, deg_to_rad(0.3));
+      fit.problem.neighbour = k.claimed;
+      const auto a = exact.estimate(fit.problem, {truth});
+      const auto b = merged.estimate(fit.problem, {truth});
+      ASSERT_EQ(a.status, WindowEstimator::Status::ok) << k.name << ": " << a.message;
+      ASSERT_EQ(b.status, WindowEstimator::Status::ok) << k.name << ": " << b.message;
+      ASSERT_GT(b.degrees_of_freedom, b.rows) << "the readings' own degrees of freedom are counted";
+      k.exact += a.chi2 / a.degrees_of_freedom / kChi2Draws;
+      k.merged += b.chi2 / b.degrees_of_freedom / kChi2Draws;
+    }
+    std::printf("%s, %s: chi2/dof every reading a row %.3f, merged %.3f\n", c.name, k.name, k.exact, k.merged);
+  }
+  EXPECT_NEAR(kinds[0].exact, 1.0, kChi2RightTol);
+  EXPECT_NEAR(kinds[0].merged, 1.0, kChi2RightTol);
+  EXPECT_GT(kinds[1].exact, 2.0) << "the misweight must be visible to be compared";
+  EXPECT_NEAR(kinds[1].merged / kinds[1].exact, 1.0, kChi2MisweightTolRel);
+  EXPECT_GT(kinds[2].exact, 2.0) << "the model error must be visible to be compared";
+  const double excess = (kinds[2].merged - 1.0) / (kinds[2].exact - 1.0);
+  EXPECT_GE(excess, kChi2ModelExcessMin);
+  EXPECT_LE(excess, kChi2ModelExcessMax);
+}
+
+INSTANTIATE_TEST_SUITE_P(Receivers, WindowMergedChi2,
+                         ::testing::Values(MergedChi2Case{"SinglePhotodiode", false}, MergedChi2Case{"Multiface", true}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 TEST(WindowSnapshot, LightClusterLocalizesFromOneInstantAndItsCovarianceIsSeed002sJacobianCovariance) {
   Scene s;

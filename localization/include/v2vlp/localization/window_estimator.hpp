@@ -104,10 +104,10 @@ class WindowEstimator {
     // where the model at t_m alone errs by h'' s^2 / 2: up to 10 sigma for a multi-face receiver
     // 3 m behind). What it gives up is the slope inside each bucket, a share ~(bucket / window)^2
     // of the information (0.25 % for 50 ms of 1 s). Five readings at 100 Hz become one row of two
-    // points: each linearisation is 2.5-5 times cheaper. But a model error of delta sigmas per
-    // reading raises chi2 per degree of freedom by delta^2 per reading and by five times that per
-    // merged row, while a misweighted noise raises both alike: a fit-quality threshold on chi2 /
-    // dof means something else with merging. 0 (the default): every reading is a row.
+    // points: each linearisation is 2.5-5 times cheaper. Result::chi2 and degrees_of_freedom stay
+    // the readings' (what each bucket's readings show beyond their mean is added), so that a
+    // threshold on chi2 / dof means what it means without merging. 0 (the default): every
+    // reading is a row.
     double merge_readings_s = 0.0;
     // Karhunen-Loeve modes of the odometry walk carried as nuisance states (two each: x and y),
     // 0..4. The first k modes hold 81, 90, 93, 95 % of the walk's variance; the rest is added to
@@ -146,13 +146,16 @@ class WindowEstimator {
     Status status = Status::no_observations;
     RelativeState state;
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());  // x, y, heading
-    double chi2 = 0.0;              // sum of squared normalised residuals (without the robust loss)
+    // Sum of the readings' squared normalised residuals (without the robust loss). Merged rows
+    // (Options::merge_readings_s): theirs, plus each bucket's readings about their mean, slope and
+    // curvature (the curvature's share imputed) and their slope against the model's.
+    double chi2 = 0.0;
     // -2 ln(likelihood) up to a constant: chi2 plus the log of the noise the odometry remainder
     // adds (which depends on the state). Minima are ranked, and called ambiguous, by it.
     double cost = 0.0;
     int observations_used = 0;  // readings (merged ones counted each)
     int rows = 0;               // residual rows fitted: fewer than observations_used when merged
-    int degrees_of_freedom = 0;  // rows plus prior rows less the states
+    int degrees_of_freedom = 0;  // readings (rows, and merged readings' own) plus prior rows less the states
     int evaluations = 0;
     std::vector<RelativeState> alternatives;  // other minima, best first (ambiguous outputs)
     // Information on the relative heading carried by the readings alone (the prior left out,
@@ -203,8 +206,9 @@ class WindowEstimator {
   Result update(const WindowProblem& problem, const Carried& carried) const;
 
   // Cramer-Rao bound of the same model at a given true state: (J^T W J + prior)^-1, rows and
-  // columns x, y, heading (the nuisance states marginalised, the truth's at zero). Infinite
-  // diagonal when the information is singular.
+  // columns x, y, heading (the nuisance states marginalised, the truth's at zero). Every reading
+  // is its own row here, whatever Options::merge_readings_s: the bound is the readings', not the
+  // fit's. Infinite diagonal when the information is singular.
   Eigen::Matrix3d crlb(const WindowProblem& problem, const RelativeState& truth) const;
 
   // The model's noiseless reading for one observation at a state, or the noise offset when no
@@ -222,7 +226,8 @@ class WindowEstimator {
     Eigen::Vector2d boresight;  // unit vector of mounted.boresight_rad
   };
   const DetectorModel* find_detector(std::uint32_t id) const;
-  void prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty) const;
+  // merge: as Options::merge_readings_s says (false: every reading a row).
+  void prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty, bool merge = true) const;
   static Prepared& scratch();  // this thread's, reused by update() and estimate()
   std::vector<RelativeState> default_starts(const WindowProblem& problem, const Prepared& prep) const;
   Result search(const WindowProblem& problem, Prepared& prep, const std::vector<RelativeState>& starts, Result res) const;
