@@ -52,9 +52,12 @@ TEST(WindowPoseEstimator, NoiselessMovingVehiclesGiveWindowPosesAtTheTruthWithin
   // The pseudo-beacons between two real beacons carry the matcher's linearly interpolated
   // odometry, off the true arc by up to the sagitta (0.5 mm at 15 m/s, 0.1 rad/s, 20 Hz
   // beacons). The fit spreads that offset over the window; bound the pose error by a small
-  // multiple of it plus the LM tolerance. 1e-3 m covers every scene drawn here.
+  // multiple of it plus the LM tolerance. 1e-3 m covers every scene drawn here. The multiple
+  // measured: 0.74 with every reading its own row; 2.65 with the readings merged per 50 ms as the
+  // service fits them, in the first windows (0.2 s: four buckets per light, the offset's
+  // 50 ms period unresolved inside each), 1.3 from 0.5 s on, 1.03 once the window is full (1 s).
   constexpr double kWindowTolerance = 1e-3;
-  constexpr double kSagittaFactor = 2.0;
+  constexpr double kSagittaFactor = 3.0;
   constexpr double kBeaconPeriod = 0.05;
   Rng rng(20240606);
   int checked = 0, ambiguous = 0, total = 0;

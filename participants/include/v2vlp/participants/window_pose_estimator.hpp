@@ -112,7 +112,9 @@ struct WindowPoseEstimatorOptions {
   int max_instants = 1000;
   // Polynomial that smooths each vehicle's compass headings over the window.
   LocalTrajectory::Options trajectory;
-  WindowEstimator::Options solver;
+  // The solver's options: its defaults, with each pair's readings merged per 50 ms (five at
+  // 100 Hz: a window update takes about half the instructions, and the bound grows by ~0.3 %).
+  WindowEstimator::Options solver = default_solver();
   // Called after every fit, published or not, inside add() on the caller's thread; it must not
   // call back into the estimator. For simulations that know the truth: the demo evaluates the
   // Cramer-Rao bound at the true pose and whether the chosen candidate is the true one.
@@ -120,6 +122,12 @@ struct WindowPoseEstimatorOptions {
 
   // The receivers weight their readings with the background they see (by day 15x the night's).
   void use_daylight_background() { receiver_noise.background_current_a = ShotThermalParams::day().background_current_a; }
+
+  static WindowEstimator::Options default_solver() {
+    WindowEstimator::Options o;
+    o.merge_readings_s = 0.05;
+    return o;
+  }
 
   static ShotThermalParams default_receiver_noise() {
     ShotThermalParams p = ShotThermalParams::night();
