@@ -6,7 +6,8 @@
 // "instant"), both vehicles' yaw and odometry as the frame matcher interpolated them. From these
 // it rebuilds both vehicles' motion as pseudo-beacons (one per instant: the measured yaw, and the
 // odometry displacement since the previous instant in that instant's body frame) and fits every
-// reading of the window at the newest instant's time. The window is cut where either vehicle's
+// reading of the window at the newest instant's time (each pair's readings merged per 50 ms by
+// default: WindowPoseEstimatorOptions::solver). The window is cut where either vehicle's
 // odometry segment changes (the matcher restarted the chain: positions do not compare across).
 //
 // An instant is complete when a reading of a later instant arrives (the matcher emits in time
