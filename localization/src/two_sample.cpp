@@ -371,7 +371,29 @@ std::optional<TwoSampleSolver::GainPeak> TwoSampleSolver::gain_peak(double led_y
   return p;
 }
 
+TwoSampleSolver::RangeChangeGeometry TwoSampleSolver::range_change_geometry(const TwoSampleMeasurement& m) const {
+  RangeChangeGeometry g;
+  g.led_yaw2 = m.led_yaw2;
+  g.pd_yaw2 = m.pd_yaw2;
+  if (std::isfinite(m.led_yaw2) && std::isfinite(m.pd_yaw2)) g.peak = gain_peak(m.led_yaw2, m.pd_yaw2);
+  return g;
+}
+
+// The geometry's peak when it is m's (the same sample-2 yaws), else m's own, computed into *own.
+const std::optional<TwoSampleSolver::GainPeak>& TwoSampleSolver::peak_for(const TwoSampleMeasurement& m,
+                                                                          const RangeChangeGeometry& geometry,
+                                                                          std::optional<GainPeak>* own) const {
+  if (geometry.led_yaw2 == m.led_yaw2 && geometry.pd_yaw2 == m.pd_yaw2) return geometry.peak;
+  *own = gain_peak(m.led_yaw2, m.pd_yaw2);
+  return *own;
+}
+
 TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement& m) const {
+  return solve_range_change(m, range_change_geometry(m));
+}
+
+TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement& m,
+                                                      const RangeChangeGeometry& geometry) const {
   auto s = make_result(TwoSampleMethod::range_change, SolveStatus::invalid, "");
   if (!finite_measurement(m)) return with_status(std::move(s), SolveStatus::invalid, "a heading, RSS or range change is not finite");
   if (!m.range_change_m) return with_status(std::move(s), SolveStatus::invalid, "range_change_m (eps) is required");
@@ -390,7 +412,8 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
   if (!(d2 > 0.0 && d1 > 0.0))
     return with_status(std::move(s), SolveStatus::no_solution, "the RSS change contradicts the sign of the range change");
   const double log_target = std::log(q2 * d2 * d2 / channel_.k());  // ln(cos^m(phi) cos(theta))
-  const std::optional<GainPeak> peak = gain_peak(m.led_yaw2, m.pd_yaw2);
+  std::optional<GainPeak> own;
+  const std::optional<GainPeak>& peak = peak_for(m, geometry, &own);
   if (!peak) return with_status(std::move(s), SolveStatus::no_solution, "no bearing faces both the LED and the photodiode");
   const double lo = peak->lo, hi = peak->hi, b_max = peak->bearing;
   const double mm = channel_.lambertian_order();
@@ -433,6 +456,11 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
 }
 
 std::optional<double> TwoSampleSolver::max_range_change(const TwoSampleMeasurement& m) const {
+  return max_range_change(m, range_change_geometry(m));
+}
+
+std::optional<double> TwoSampleSolver::max_range_change(const TwoSampleMeasurement& m,
+                                                        const RangeChangeGeometry& geometry) const {
   // What the edge depends on: both readings and sample 2's yaws (the solve's own orientation).
   if (!(std::isfinite(m.rss1_w) && std::isfinite(m.rss2_w) && std::isfinite(m.led_yaw2) && std::isfinite(m.pd_yaw2)))
     return std::nullopt;
@@ -441,7 +469,8 @@ std::optional<double> TwoSampleSolver::max_range_change(const TwoSampleMeasureme
   if (!(q1 > 0.0 && q2 > 0.0)) return std::nullopt;
   const double one_minus = ((m.rss1_w - m.rss2_w) / q1) / (1.0 + std::sqrt(q2 / q1));
   if (one_minus == 0.0) return std::nullopt;
-  const std::optional<GainPeak> peak = gain_peak(m.led_yaw2, m.pd_yaw2);
+  std::optional<GainPeak> own;
+  const std::optional<GainPeak>& peak = peak_for(m, geometry, &own);
   if (!peak) return std::nullopt;
   // A solution exists while ln(q2 d2^2 / K) <= ln g(b_max), i.e. d2 <= sqrt(K g(b_max) / q2).
   return std::sqrt(channel_.k() * std::exp(peak->log_gain) / q2) * one_minus;

@@ -331,6 +331,35 @@ TEST(TwoSampleRangeChangeEdge, ReadingsThatNoRangeChangeFitsHaveNoEdge) {
   EXPECT_FALSE(solver.max_range_change(facing_away)) << "no bearing faces both";
 }
 
+TEST(TwoSampleRangeChangeEdge, ASharedGeometryGivesEveryRangeChangeTheAnswerOfASolveAlone) {
+  // A fixed point on eps solves one pair of readings many times: with the geometry passed in,
+  // every solve and edge must equal the solve alone bit for bit, and a geometry of other yaws
+  // must not leak into another measurement's answer.
+  Generator gen(2100);
+  for (int i = 0; i < kDrawsPerCase; ++i) {
+    const Draw d = gen.draw(Kind::range, Flavour::typical, i);
+    const TwoSampleSolver solver(d.channel);
+    const TwoSampleSolver::RangeChangeGeometry geometry = solver.range_change_geometry(d.meas);
+    TwoSampleMeasurement other = d.meas;
+    other.pd_yaw2 += 0.3;
+    const TwoSampleSolver::RangeChangeGeometry foreign = solver.range_change_geometry(other);
+    ASSERT_EQ(solver.max_range_change(d.meas, geometry), solver.max_range_change(d.meas)) << "draw " << i;
+    ASSERT_EQ(solver.max_range_change(d.meas, foreign), solver.max_range_change(d.meas)) << "draw " << i;
+    for (const double scale : {0.5, 0.9, 1.0, 1.1, 2.0}) {
+      TwoSampleMeasurement m = d.meas;
+      m.range_change_m = *d.meas.range_change_m * scale;
+      const TwoSampleSolution alone = solver.solve_range_change(m);
+      for (const auto* g : {&geometry, &foreign}) {
+        const TwoSampleSolution shared = solver.solve_range_change(m, *g);
+        ASSERT_EQ(shared.status, alone.status) << "draw " << i << " scale " << scale;
+        ASSERT_EQ(shared.candidates.size(), alone.candidates.size()) << "draw " << i << " scale " << scale;
+        for (std::size_t c = 0; c < alone.candidates.size(); ++c)
+          ASSERT_EQ(shared.candidates[c].position, alone.candidates[c].position) << "draw " << i << " scale " << scale;
+      }
+    }
+  }
+}
+
 // ---- Degenerate and invalid inputs are statuses ----
 
 struct Fixed {

@@ -132,7 +132,9 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   // range change too large for the readings has no solution: then smaller ones are tried.
   const TwoSampleSolver solver(Channel(s2.emitter.emitter, s2.detector.detector), options_.solver);
   // The largest range change the readings allow (solve_range_change has no solution beyond it).
-  const std::optional<double> edge = solver.max_range_change(m);
+  // Sample 2's geometry, shared by every solve of this pair (only eps changes).
+  const TwoSampleSolver::RangeChangeGeometry geometry = solver.range_change_geometry(m);
+  const std::optional<double> edge = solver.max_range_change(m, geometry);
   double eps = s2.rss_w < partner->rss_w ? delta.norm() : -delta.norm();
   // A radial motion past the edge is impossible: the shrinks that cannot have a solution are
   // skipped without solving (the same first guess as trying each).
@@ -143,7 +145,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   first.status = SolveStatus::no_solution;  // every shrink past the edge
   for (int i = shrinks; i < kRangeChangeShrinks; ++i, eps *= kRangeChangeShrink) {
     m.range_change_m = eps;
-    first = solver.solve_range_change(m);
+    first = solver.solve_range_change(m, geometry);
     if (first.status != SolveStatus::no_solution) break;
   }
   if (first.status != SolveStatus::ok) {
@@ -190,10 +192,10 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
         if ((secant - eps_ok) * g > 0.0 && std::abs(secant - eps_ok) <= kSecantMaxStretch * std::abs(g)) trial = secant;
       }
       m.range_change_m = trial;
-      TwoSampleSolution sol = solver.solve_range_change(m);
+      TwoSampleSolution sol = solver.solve_range_change(m, geometry);
       if (sol.status == SolveStatus::no_solution && trial != next) {
         m.range_change_m = trial = next;
-        sol = solver.solve_range_change(m);
+        sol = solver.solve_range_change(m, geometry);
       }
       if (sol.status == SolveStatus::ok) {
         p = nearest(sol, p);
@@ -213,7 +215,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
         const double inside = *edge - toward_fail * 0.25 * kRangeChangeEdgeM;
         if ((inside - eps_ok) * toward_fail > 0.0) {
           m.range_change_m = inside;
-          const TwoSampleSolution at_edge = solver.solve_range_change(m);
+          const TwoSampleSolution at_edge = solver.solve_range_change(m, geometry);
           if (at_edge.status == SolveStatus::ok) {
             p = nearest(at_edge, p);
             eps_ok = inside;
@@ -225,7 +227,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
       }
       for (int b = 0; b < kRangeChangeBisections && std::abs(eps_fail - eps_ok) > kRangeChangeEdgeM; ++b) {
         m.range_change_m = 0.5 * (eps_ok + eps_fail);
-        const TwoSampleSolution mid = solver.solve_range_change(m);
+        const TwoSampleSolution mid = solver.solve_range_change(m, geometry);
         if (mid.status == SolveStatus::ok) {
           p = nearest(mid, p);
           eps_ok = *m.range_change_m;

@@ -104,13 +104,27 @@ class TwoSampleSolver {
   // limits, field of view) may refuse an eps inside this edge as well.
   std::optional<double> max_range_change(const TwoSampleMeasurement& m) const;
 
- private:
   struct GainPeak {
     double lo, hi;    // the bearings facing both, inset from the ends
     double bearing;   // where the angular gain is largest
     double log_gain;  // ln(cos^m(phi) cos(theta)) there
   };
+  // What every range change of one pair of readings shares: sample 2's yaws and the angular
+  // gain's peak for them (nullopt: no bearing faces both). The two functions above compute it on
+  // each call; one that solves a pair for many eps (a fixed point on eps) passes it instead. A
+  // geometry of other yaws than m's is not used (computed anew): the answer is always m's.
+  struct RangeChangeGeometry {
+    double led_yaw2 = 0.0, pd_yaw2 = 0.0;
+    std::optional<GainPeak> peak;
+  };
+  RangeChangeGeometry range_change_geometry(const TwoSampleMeasurement& m) const;
+  TwoSampleSolution solve_range_change(const TwoSampleMeasurement& m, const RangeChangeGeometry& geometry) const;
+  std::optional<double> max_range_change(const TwoSampleMeasurement& m, const RangeChangeGeometry& geometry) const;
+
+ private:
   std::optional<GainPeak> gain_peak(double led_yaw, double pd_yaw) const;
+  const std::optional<GainPeak>& peak_for(const TwoSampleMeasurement& m, const RangeChangeGeometry& geometry,
+                                          std::optional<GainPeak>* own) const;
   TwoSampleCandidate make_candidate(double bearing, double range, const TwoSampleMeasurement& m) const;
   Channel channel_;
   Options options_;
