@@ -859,7 +859,7 @@ void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::
       // path is the matcher's interpolated odometry, bent by its walk; every reading a row, that
       // is part of what each reading's noise takes as the walk's remainder). Their share of the
       // noise is counted at the rest's mean, so that a bucket keeps its degrees of freedom; with
-      // only one or two left (four readings or fewer) it gives up theirs instead.
+      // fewer than two left to take the mean of (four readings or fewer) it gives up theirs.
       m.scatter_w2 -= de * de / s2;
       --m.scatter_dof;
       const double qq = s4 - s2 * s2 / a.count - s3 * s3 / s2;  // |q|^2

@@ -147,8 +147,8 @@ class WindowEstimator {
     RelativeState state;
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Constant(std::numeric_limits<double>::quiet_NaN());  // x, y, heading
     // Sum of the readings' squared normalised residuals (without the robust loss). Merged rows
-    // (Options::merge_readings_s): theirs, plus each bucket's readings about their mean, slope and
-    // curvature (the curvature's share imputed) and their slope against the model's.
+    // (Options::merge_readings_s): theirs, plus each bucket's readings' deviations from their
+    // mean beyond its slope and curvature in time (the shares of those two imputed).
     double chi2 = 0.0;
     // -2 ln(likelihood) up to a constant: chi2 plus the log of the noise the odometry remainder
     // adds (which depends on the state). Minima are ranked, and called ambiguous, by it.
