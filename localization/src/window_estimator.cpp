@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <unsupported/Eigen/LevenbergMarquardt>
 
 #include "v2vlp/localization/angles.hpp"
@@ -102,6 +103,16 @@ struct WindowEstimator::Prepared {
     int scatter_dof = 0;
   };
   std::vector<Reading> usable;  // prepare()'s buffer
+  // merge_readings()'s buffers: the buckets open, one per pair, and its output (swapped with usable).
+  struct OpenBucket {
+    int pair;
+    double bucket;  // floor((t_ref - t) / bucket_s), as a double: any finite time is valid input
+    double dt_sum, rss_sum;  // times relative to the first reading's
+    int count;
+    std::size_t first, last;  // the bucket's readings lie in [first, last] of usable
+  };
+  std::vector<OpenBucket> open_buckets;
+  std::vector<Reading> merged;
   struct NeighbourPose {
     Pose2 pose;
     Eigen::Matrix2d rotation;
@@ -805,6 +816,8 @@ void WindowEstimator::Prepared::reset() {
   fresh.usable.clear();
   fresh.nb_poses = std::move(nb_poses);
   fresh.nb_poses.clear();
+  fresh.open_buckets = std::move(open_buckets);
+  fresh.merged = std::move(merged);
   fresh.rows.clear();
   fresh.instants.clear();
   fresh.instant_states.clear();
@@ -815,21 +828,17 @@ namespace {
 // Options::merge_readings_s: the readings of one (detector, LED) pair in each bucket of that
 // length (counted back from the reference time) become their mean, at their mean time with the
 // spread of their times, and what the mean leaves of them (Reading::scatter_w2). The
-// readings must come in time order; the result is in time order again (pairs of one bucket that
-// share their times share the mean and spread, hence instants).
-void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::Prepared::Reading>* readings) {
+// readings (p->usable) must come in time order; the result is in time order again (pairs of one
+// bucket that share their times share the mean and spread, hence instants). It works in the
+// Prepared's buffers: a tracker's update allocates nothing here once warm.
+void merge_readings(double t_ref, double bucket_s, WindowEstimator::Prepared* p) {
   using Reading = WindowEstimator::Prepared::Reading;
-  struct Open {
-    int pair;
-    double bucket;  // floor((t_ref - t) / bucket_s), as a double: any finite time is valid input
-    double dt_sum, rss_sum;  // times relative to the first reading's
-    int count;
-    std::size_t first, last;  // the bucket's readings lie in [first, last] of *readings
-  };
-  const std::vector<Reading>& in = *readings;
-  std::vector<Open> open;
-  std::vector<Reading> out;
-  out.reserve(in.size());
+  using Open = WindowEstimator::Prepared::OpenBucket;
+  const std::vector<Reading>& in = p->usable;
+  std::vector<Open>& open = p->open_buckets;
+  std::vector<Reading>& out = p->merged;
+  open.clear();
+  out.clear();
   const auto close = [&](const Open& a) {
     Reading m = in[a.first];
     const double t0 = m.time_s, mean_dt = a.dt_sum / a.count, mean_z = a.rss_sum / a.count;
@@ -897,8 +906,12 @@ void merge_readings(double t_ref, double bucket_s, std::vector<WindowEstimator::
     }
   }
   for (const auto& a : open) close(a);
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
-  *readings = std::move(out);
+  // Into time order, stably: buckets close in the order their pairs' next readings arrive, so
+  // each is at most a few places late. Insertion takes those few steps each, and no buffer (as
+  // std::stable_sort's would be, per update).
+  for (std::size_t i = 1; i < out.size(); ++i)
+    for (std::size_t j = i; j > 0 && out[j].time_s < out[j - 1].time_s; --j) std::swap(out[j], out[j - 1]);
+  std::swap(p->usable, out);
 }
 }  // namespace
 
@@ -957,7 +970,7 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pc - pairs.begin()), led, det});
   }
   p.readings = static_cast<int>(p.usable.size());
-  if (merge && options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p.usable);
+  if (merge && options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p);
   p.rows.reserve(p.usable.size());
   p.instants.reserve(p.usable.size());
   // The neighbour's pose at each instant, for the LED geometry of its rows.
