@@ -406,9 +406,11 @@ struct OdometryCase {
   // allowed distance of the mean chi-square per dof from 1. 0.15 allows the remainder's
   // approximation (0.92 in the queue). Merged, the remainder is a five times larger share of each
   // row's noise (the readings' own noise falls by sqrt(5), the remainder, common to them, does
-  // not), and its treatment as independent between rows shows more: 0.77 in the queue, where the
-  // fit absorbs part of the correlated walk; the spread is then 1.65x the report (2.7x without
-  // merging: the remainder counted once per 50 ms instead of once per reading).
+  // not), and its treatment as independent between rows shows more: 0.77 in the queue over the
+  // rows alone, where the fit absorbs part of the correlated walk (0.95 with the readings' own
+  // statistic added, most of whose degrees of freedom lie inside the buckets, which the walk does
+  // not reach); the spread is then 1.65x the report (2.7x without merging: the remainder counted
+  // once per 50 ms instead of once per reading).
   double merge_s = 0.0;
   double chi2_tol = 0.15;
   // Merged, the reported variance over the readings' bound (crlb: every reading a row) may reach
