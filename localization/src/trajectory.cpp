@@ -99,22 +99,26 @@ Eigen::MatrixXd LocalTrajectory::coefficient_covariance(double sigma) const {
 
 std::size_t LocalTrajectory::segment_index(double t) const {
   const std::size_t n = times_.size();
+  if (n < 2) return 0;  // one beacon: no segment (the callers return that beacon's pose)
   const std::size_t i = static_cast<std::size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
   return std::clamp<std::size_t>(i, 1, n - 1) - 1;
 }
 
-LocalTrajectory::PositionJacobian LocalTrajectory::integrated_position_jacobian(double t) const {
+LocalTrajectory::PositionJacobian LocalTrajectory::integrated_position_jacobian(double t, std::size_t i) const {
   if (times_.size() == 1) return position_jacobians_[0];
-  const std::size_t i = segment_index(t);
   const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
   return (1.0 - f) * position_jacobians_[i] + f * position_jacobians_[i + 1];
 }
 
 LocalTrajectory::PoseJacobian LocalTrajectory::relative_pose_jacobian(double t) const {
+  return relative_pose_jacobian(t, segment_index(t));
+}
+
+LocalTrajectory::PoseJacobian LocalTrajectory::relative_pose_jacobian(double t, std::size_t segment) const {
   const int nj = heading_terms() - 1;
   PoseJacobian jac(3, nj);
   // relative position = R(-yaw_ref) (P(t) - P(t_ref)); yaw_ref does not depend on c_j, j >= 1.
-  jac.topRows<2>() = ref_rotation_t_ * (integrated_position_jacobian(t) - ref_position_jacobian_);
+  jac.topRows<2>() = ref_rotation_t_ * (integrated_position_jacobian(t, segment) - ref_position_jacobian_);
   const double tau = t - t_ref_;
   double p = tau;
   for (int j = 0; j < nj; ++j, p *= tau) jac(2, j) = p;
@@ -128,7 +132,8 @@ double LocalTrajectory::smoothed_yaw(double t) const {
   return wrap_pi(yaw0_ + y);
 }
 
-Pose2 LocalTrajectory::integrated_pose(double t) const {
+// i: the segment [i, i+1] containing t, or the first / last one for extrapolation (segment_index).
+Pose2 LocalTrajectory::integrated_pose(double t, std::size_t i) const {
   Pose2 p;
   const std::size_t n = times_.size();
   if (n == 1) {
@@ -136,8 +141,6 @@ Pose2 LocalTrajectory::integrated_pose(double t) const {
     p.yaw = yaws_[0];
     return p;
   }
-  // Segment [i, i+1] containing t, or the first / last one for extrapolation.
-  const std::size_t i = segment_index(t);
   if (t == times_[i] || t == times_[i + 1]) {  // at a beacon (every reading of the localization service)
     const std::size_t b = t == times_[i] ? i : i + 1;
     p.position = positions_[b];
@@ -164,12 +167,16 @@ Pose2 LocalTrajectory::integrated_pose(double t) const {
   return p;
 }
 
-Pose2 LocalTrajectory::relative_pose(double t) const {
-  const Pose2 p = integrated_pose(t);
+Pose2 LocalTrajectory::relative_pose(double t, PoseJacobian* jacobian) const {
+  const std::size_t segment = segment_index(t);
+  if (jacobian) *jacobian = relative_pose_jacobian(t, segment);
+  const Pose2 p = integrated_pose(t, segment);
   Pose2 r;
   r.position = ref_rotation_t_ * (p.position - ref_pose_.position);
   r.yaw = wrap_pi(p.yaw - ref_pose_.yaw);
   return r;
 }
+
+Pose2 LocalTrajectory::relative_pose(double t) const { return relative_pose(t, nullptr); }
 
 }  // namespace v2vlp

@@ -585,12 +585,13 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
   out->cost = chi2 + log_det;
 }
 
-// Inverse of a symmetric information matrix, or nullopt when it is (numerically) singular. The
-// test is on the matrix scaled to unit diagonal, so that metres and radians compare: its
-// smallest eigenvalue is 1 for independent directions and 0 when one direction is a combination
-// of the others. Below 1e-10 the weakest combination is known 1e5 times worse than the axes
-// suggest: no fix at all.
-std::optional<NormalMat> invert_information(const NormalMat& h) {
+// Covariance of x, y, heading (the leading 3x3 block of h^-1) from a symmetric information
+// matrix, or nullopt when h is (numerically) singular. The test is on the matrix scaled to unit
+// diagonal, so that metres and radians compare: its smallest eigenvalue is 1 for independent
+// directions and 0 when one direction is a combination of the others. Below 1e-10 the weakest
+// combination is known 1e5 times worse than the axes suggest: no fix at all. Only three columns
+// of the inverse are formed: a sixth of the triangular solves of the whole inverse.
+std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h) {
   const StateVec diag = h.diagonal();
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
   const StateVec s = diag.cwiseSqrt().cwiseInverse();
@@ -601,16 +602,18 @@ std::optional<NormalMat> invert_information(const NormalMat& h) {
   // a factor dim^1.5 of the smallest eigenvalue): most windows take that, at a tenth of the cost
   // of the eigen-decomposition that decides the rest.
   constexpr double kMinEigenvalue = 1e-10, kClearlyRegular = 1e-8;
+  using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, WindowEstimator::Prepared::kMaxDim, 3>;
+  Columns cols;  // the first three columns of the normalised matrix's inverse
   const Eigen::LLT<NormalMat> llt(normalised);
-  NormalMat inv_n;
   if (llt.info() == Eigen::Success && llt.rcond() > kClearlyRegular) {
-    inv_n = llt.solve(NormalMat::Identity(h.rows(), h.cols()));
+    cols = llt.solve(Columns::Identity(h.rows(), 3));
   } else {
     const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
     if (!(es.eigenvalues().minCoeff() > kMinEigenvalue)) return std::nullopt;
-    inv_n = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
+    cols = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().topRows<3>().transpose();
   }
-  return NormalMat(s.asDiagonal() * inv_n * s.asDiagonal());
+  const Eigen::Vector3d s3 = s.head<3>();
+  return Eigen::Matrix3d(s3.asDiagonal() * cols.topRows<3>() * s3.asDiagonal());
 }
 
 // From the readings' information at the minimum: the covariance of x, y, heading and the heading
@@ -619,7 +622,11 @@ bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_r
   const int dim = p.dim();
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
-    // the heading prior left out; every other state (position, nuisance) marginalised.
+    // the heading prior left out; every other state (position, nuisance) marginalised: the Schur
+    // complement h_hh - h_ho h_oo^-1 h_oh = h_hh - |L^-1 h_oh|^2 with h_oo = L L^T. The others
+    // must be determined without the heading: each pivot L_aa^2 must keep more than kMinPivot of
+    // its diagonal h_aa (what the states before it leave of it), else the information stays 0.
+    constexpr double kMinPivot = 1e-10;
     NormalMat h_light = h_readings;
     if (dim > 3) h_light.bottomRightCorner(dim - 3, dim - 3) += p.nuisance_prior_info;
     // Heading moved last: others = the leading dim - 1 rows and columns.
@@ -630,16 +637,24 @@ bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_r
       hoh[a] = h_light(other(a), 2);
       for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(other(a), other(b));
     }
-    const Eigen::FullPivLU<NormalMat> lu(hoo);
-    if (lu.isInvertible()) res->heading_information_from_light = std::max(0.0, h_light(2, 2) - hoh.dot(lu.solve(hoh)));
+    const Eigen::LLT<NormalMat> llt(hoo);
+    bool regular = llt.info() == Eigen::Success;
+    for (int a = 0; regular && a < dim - 1; ++a) {
+        const double l = llt.matrixLLT()(a, a);
+      regular = l * l > kMinPivot * hoo(a, a);
+    }
+    if (regular) {
+      const StateVec w = llt.matrixL().solve(hoh);
+      res->heading_information_from_light = std::max(0.0, h_light(2, 2) - w.squaredNorm());
+    }
   }
-  const auto cov = invert_information(with_prior(p, h_readings));
+  const auto cov = pose_covariance(with_prior(p, h_readings));
   if (!cov) {
     res->status = WindowEstimator::Status::degenerate;
     res->message = "the readings do not determine the pose (singular information matrix)";
     return false;
   }
-  res->covariance = cov->topLeftCorner<3, 3>();
+  res->covariance = *cov;
   return true;
 }
 
@@ -657,14 +672,21 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
   const bool white = p->ne + p->nn > 0 || (std::isfinite(problem.compass_white_sigma) && problem.compass_white_sigma > 0.0);
   const int ta = white ? problem.ego_motion->heading_terms() : 1;
   const int tb = white ? problem.neighbour_motion->heading_terms() : 1;
-  Eigen::MatrixXd sources = Eigen::MatrixXd::Zero(ta + tb + 1, ta + tb + 1);
+  // Fixed capacities (at most four terms per vehicle): the prior is formed per window update, and
+  // heap matrices would cost that update an allocation each.
+  constexpr int kMaxSources = 2 * (WindowEstimator::Prepared::kMaxNuisance + 1) + 1;
+  constexpr int kMaxRows = 1 + 2 * WindowEstimator::Prepared::kMaxNuisance;
+  using SourceMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxSources, kMaxSources>;
+  using MapMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxSources>;
+  using CovMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
+  SourceMat sources = SourceMat::Zero(ta + tb + 1, ta + tb + 1);
   if (white) {
     sources.topLeftCorner(ta, ta) = problem.ego_motion->coefficient_covariance(problem.compass_white_sigma);
     sources.block(ta, ta, tb, tb) = problem.neighbour_motion->coefficient_covariance(problem.compass_white_sigma);
   }
   const double bias_sigma = p->has_prior ? problem.heading_prior_sigma : 0.0;
   sources(ta + tb, ta + tb) = bias_sigma * bias_sigma;
-  Eigen::MatrixXd map = Eigen::MatrixXd::Zero(rows, ta + tb + 1);
+  MapMat map = MapMat::Zero(rows, ta + tb + 1);
   int row = 0;
   if (p->has_prior) {
     map(row, 0) = 1.0;
@@ -674,8 +696,8 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
   }
   for (int j = 1; j <= p->ne; ++j) map(row++, j) = -1.0;
   for (int j = 1; j <= p->nn; ++j) map(row++, ta + j) = -1.0;
-  const Eigen::MatrixXd cov = map * sources * map.transpose();
-  const Eigen::LLT<Eigen::MatrixXd> llt(cov);
+  const CovMat cov = map * sources * map.transpose();
+  const Eigen::LLT<CovMat> llt(cov);
   if (llt.info() != Eigen::Success || !cov.allFinite()) {
     // A fit without spread in time (beacons at one instant): keep the heading prior only.
     p->ne = p->nn = 0;
@@ -687,7 +709,7 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
     }
     return;
   }
-  p->prior_sqrt_info = llt.matrixL().solve(Eigen::MatrixXd::Identity(rows, rows));
+  p->prior_sqrt_info = llt.matrixL().solve(CovMat::Identity(rows, rows));
   if (p->has_prior) {
     p->prior_mean = problem.heading_prior_mean;
     p->prior_sigma = std::sqrt(cov(0, 0));
@@ -820,7 +842,8 @@ void WindowEstimator::Prepared::reset() {
   fresh.merged = std::move(merged);
   fresh.rows.clear();
   fresh.instants.clear();
-  fresh.instant_states.clear();
+  // instant_states keeps its elements: each StateTrig overwrites them, and resizing a cleared
+  // vector would construct them anew on every update.
   *this = std::move(fresh);
 }
 
@@ -981,9 +1004,10 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     const int n = static_cast<int>(p.instants.size());
     for (int back = 1; back <= 2 && back <= n; ++back)
       if (p.instants[static_cast<std::size_t>(n - back)].time_s == t) return n - back;
-    const Pose2 nb_pose = problem.neighbour_motion->relative_pose(t);
+    LocalTrajectory::PoseJacobian eg_jac, nb_jac;
+    const Pose2 nb_pose = problem.neighbour_motion->relative_pose(t, p.nn > 0 ? &nb_jac : nullptr);
     nb_at.push_back({nb_pose, nb_pose.rotation()});
-    const Pose2 eg = problem.ego_motion->relative_pose(t);
+    const Pose2 eg = problem.ego_motion->relative_pose(t, p.ne > 0 ? &eg_jac : nullptr);
     Prepared::Instant in;
     in.time_s = t;
     in.ego_rot_t = rot(-eg.yaw);
@@ -993,19 +1017,13 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     in.ego_yaw_jac.setZero();
     in.nb_pos_jac.setZero();
     in.nb_yaw_jac.setZero();
-    if (p.ne > 0) {
-      const auto eg_jac = problem.ego_motion->relative_pose_jacobian(t);
-      for (int j = 0; j < p.ne; ++j) {
-        in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
-        in.ego_yaw_jac[j] = eg_jac(2, j);
-      }
+    for (int j = 0; j < p.ne; ++j) {
+      in.ego_pos_jac.col(j) = eg_jac.block<2, 1>(0, j);
+      in.ego_yaw_jac[j] = eg_jac(2, j);
     }
-    if (p.nn > 0) {
-      const auto nb_jac = problem.neighbour_motion->relative_pose_jacobian(t);
-      for (int j = 0; j < p.nn; ++j) {
-        in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
-        in.nb_yaw_jac[j] = nb_jac(2, j);
-      }
+    for (int j = 0; j < p.nn; ++j) {
+      in.nb_pos_jac.col(j) = nb_jac.block<2, 1>(0, j);
+      in.nb_yaw_jac[j] = nb_jac(2, j);
     }
     in.odometry_basis.setZero();
     in.odometry_remainder = 0.0;
@@ -1065,11 +1083,16 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     for (std::size_t i = 0; i < p.instants.size(); ++i) {
       auto& in = p.instants[i];
       const double s_k = std::clamp(problem.reference_time_s - in.time_s, 0.0, span);
-      double modelled = 0.0;
+      // sin((j + 1/2) a) for j = 0, 1, ... by the recurrence sin(b + a) = 2 cos(a) sin(b) -
+      // sin(b - a), from sin(-a/2) and sin(a/2): one sine per instant, not one per mode.
+      const double a = kPi * s_k / span, half = std::sin(0.5 * a), two_cos = 2.0 - 4.0 * half * half;
+      double before = -half, sine = half, modelled = 0.0;
       for (int j = 0; j < p.no; ++j) {
-        const double w = (j + 0.5) * kPi;
-        in.odometry_basis[j] = scale / w * std::sin(w * s_k / span);
+        in.odometry_basis[j] = scale / ((j + 0.5) * kPi) * sine;
         modelled += in.odometry_basis[j] * in.odometry_basis[j];
+        const double next = two_cos * sine - before;
+        before = sine;
+        sine = next;
       }
       in.odometry_remainder = std::max(0.0, rate * s_k - modelled);
       if (in.odometry_remainder > 0.0) p.odometry_remainder = true;
@@ -1141,8 +1164,8 @@ Eigen::Matrix3d WindowEstimator::crlb(const WindowProblem& problem, const Relati
   const StateTrig st(x, p);
   for (auto& r : p.rows) r.z = predict_row(p, r, st, nullptr);
   add_odometry_remainder(&p, x);
-  const auto inv = invert_information(with_prior(p, information(p, x)));
-  return inv ? Eigen::Matrix3d(inv->topLeftCorner<3, 3>())
+  const auto cov = pose_covariance(with_prior(p, information(p, x)));
+  return cov ? *cov
              : Eigen::Matrix3d(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()).asDiagonal());
 }
 
@@ -1238,16 +1261,18 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   for (int k = 0; k < options_.track_max_linearisations && !converged; ++k) {
     track_linearise(prep, x, options_.huber_threshold, &at);
     ++res->evaluations;
-    const Eigen::LDLT<NormalMat> ldlt(at.h);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
-    const StateVec delta = -ldlt.solve(at.b);
-    const double step = std::sqrt(delta.dot(at.h * delta));  // in standard deviations of the fit
+    // Cholesky: h is positive definite wherever the window determines the state; where it
+    // fails, the full search decides.
+    const Eigen::LLT<NormalMat> llt(at.h);
+    if (llt.info() != Eigen::Success) return false;
+    const StateVec delta = -llt.solve(at.b);
+    const double step = std::sqrt(std::max(0.0, -delta.dot(at.b)));  // in standard deviations of the fit: h delta = -b
     if (!delta.allFinite() || !(step < last_step)) return false;
     if (k == 0) {
       // The jump test is on the pose alone, against its marginal covariance: the nuisance states
       // of consecutive windows differ by their own sigma (one compass reading in, one out moves
       // the polynomial fits), and they are nearly linear, so Gauss-Newton takes that in stride.
-      const NormalMat pose_cov = ldlt.solve(NormalMat::Identity(dim, 3)).topRows(3);
+      const NormalMat pose_cov = llt.solve(NormalMat::Identity(dim, 3)).topRows(3);
       const Eigen::Vector3d d = delta.head<3>();
       const double pose_step2 = d.dot(Eigen::Matrix3d(pose_cov).ldlt().solve(d));
       if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;

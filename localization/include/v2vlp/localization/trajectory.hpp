@@ -63,6 +63,8 @@ class LocalTrajectory {
   // At most three columns (degree <= 3), on the stack: an estimator asks at every reading time.
   using PoseJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 3>;
   PoseJacobian relative_pose_jacobian(double t) const;
+  // Both at once (the segment holding t is found once): what an estimator asks per instant.
+  Pose2 relative_pose(double t, PoseJacobian* jacobian) const;
 
  private:
   using PositionJacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 3>;
@@ -73,8 +75,11 @@ class LocalTrajectory {
     double half_sin = 0.0, half_cos = 0.0;  // sin, cos of dpsi / 2
   };
   std::size_t segment_index(double t) const;  // i of the segment [i, i+1] holding t (or nearest)
-  Pose2 integrated_pose(double t) const;  // in the frame of the first beacon's smoothed pose
-  PositionJacobian integrated_position_jacobian(double t) const;
+  Pose2 integrated_pose(double t) const { return integrated_pose(t, segment_index(t)); }  // in the frame of the first beacon's smoothed pose
+  Pose2 integrated_pose(double t, std::size_t segment) const;
+  PositionJacobian integrated_position_jacobian(double t) const { return integrated_position_jacobian(t, segment_index(t)); }
+  PositionJacobian integrated_position_jacobian(double t, std::size_t segment) const;
+  PoseJacobian relative_pose_jacobian(double t, std::size_t segment) const;
   double t_ref_;
   double yaw0_ = 0.0;                       // unwrap origin
   Eigen::VectorXd coeffs_;                  // smoothed yaw - yaw0_ as a polynomial of (t - t_ref)
