@@ -275,7 +275,8 @@ int run_demo(int argc, char** argv) {
       "photodiode samples on a fresh DDS domain, one localization service per vehicle answers on\n"
       "v2vlp/relative_pose, and a recorder writes the answers. Then the evaluation compares them\n"
       "with the ground truth.\n\n"
-      "Writes OUT/<scenario>/<fleet>/: poses.csv (as `v2vlp record`), truth.csv, links.csv, the\n"
+      "Writes OUT/<scenario>/<fleet>/: poses.csv (as `v2vlp record`, then the gnss_diff baseline's\n"
+      "rows, which `v2vlp eval --gnss` recomputes and replaces), truth.csv, links.csv, the\n"
       "replay files (beacons.csv, photodiode.csv, stations.csv, fleet.json, gnss.csv), localizer.log,\n"
       "fixes.csv where the scenario has fixed lights (tunnel: the cars' own positions from them)\n"
       "and the plots; and OUT/report.json, OUT/report.md over all runs. Prints the report's tables,\n"
@@ -387,6 +388,10 @@ int run_demo(int argc, char** argv) {
   std::vector<ev::RunInput> inputs;
   for (const auto& f : done) inputs.push_back(ev::load_run(f));
   const ev::Report report = ev::evaluate(inputs, ev::Options{});
+  // poses.csv gets the baseline beside the localizers' methods (evaluating it again with
+  // gnss.csv replaces those rows by the same computation).
+  for (std::size_t i = 0; i < report.runs.size() && i < done.size(); ++i)
+    v2vlp::app::append_pose_rows(done[i].poses_path, report.runs[i].gnss_diff_poses);
   // Issue 6's targets are stated for the urban scenario: checked there, under this run's lighting.
   const ev::Lighting lighting = settings.lighting == sb::Lighting::day ? ev::Lighting::day : ev::Lighting::night;
   std::vector<ev::TargetsCheck> targets;

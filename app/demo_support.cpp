@@ -137,6 +137,33 @@ const char* const kPosesCsvHeader =
     "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status,"
     "cov_xx,cov_xy,cov_yy,crlb_m,candidate_correct";
 
+void append_pose_rows(const std::string& poses_path, const std::vector<evaluation::PoseRow>& rows) {
+  if (rows.empty()) return;
+  std::ifstream in(poses_path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + poses_path);
+  const std::string tmp = poses_path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << in.rdbuf();
+    if (in.bad()) throw std::runtime_error("cannot read " + poses_path);
+    const auto optional = [](const std::optional<double>& v) { return v ? format_double(*v) : std::string(); };
+    for (const evaluation::PoseRow& p : rows) {
+      out << format_double(p.time_s) << ',' << p.ego << ',' << p.neighbour << ','
+          << (p.has_position ? format_double(p.x_forward_m) : std::string()) << ','
+          << (p.has_position ? format_double(p.y_left_m) : std::string()) << ',' << optional(p.relative_heading_deg)
+          << ',' << optional(p.range_m) << ',' << p.method << ',' << p.status << ',' << optional(p.cov_xx) << ','
+          << optional(p.cov_xy) << ',' << optional(p.cov_yy) << ',' << optional(p.crlb_m) << ','
+          << (p.candidate_correct ? (*p.candidate_correct ? "1" : "0") : "") << '\n';
+    }
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::error_code ec;
+  fs::rename(tmp, poses_path, ec);
+  if (ec) throw std::runtime_error("cannot replace " + poses_path + " with " + tmp + ": " + ec.message());
+}
+
 // --- FitDiagnostics ---
 
 namespace {

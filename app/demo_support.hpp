@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "fixes_csv.hpp"
+#include "v2vlp/evaluation/inputs.hpp"
 #include "v2vlp/participants/localization_service.hpp"
 #include "v2vlp/participants/subscribers.hpp"
 #include "v2vlp/sim_bridge/bridge.hpp"
@@ -72,6 +73,12 @@ class LinksCsvSink final : public sim_bridge::BridgeSink {
 // bound and whether the chosen candidate is the true one when the demo knows them (optional
 // columns of the evaluation's poses.csv; empty fields otherwise).
 extern const char* const kPosesCsvHeader;
+
+// Adds rows computed after a run (the evaluation's gnss_diff baseline) to the end of its
+// poses.csv, in kPosesCsvHeader's columns, so that the file holds every method side by side.
+// Written to a copy that replaces the file: an interruption leaves the file as it was. Throws
+// std::runtime_error naming the file on a read or write error.
+void append_pose_rows(const std::string& poses_path, const std::vector<evaluation::PoseRow>& rows);
 
 // What only a simulation knows, for the windowed estimator's fits: the Cramer-Rao bound of the
 // fit's own window at the true pose (crlb_m: the position standard deviation it allows) and

@@ -224,22 +224,24 @@ RunResult evaluate_run(const RunInput& run, const Options& options) {
   if (run.gnss) {
     if (!run.links)
       throw std::invalid_argument(run_name + ": gnss.csv needs links.csv (gnss_diff is computed at the link instants)");
-    for (const PoseRow& p : run.poses.rows)
-      if (p.method == "gnss_diff")
-        throw std::invalid_argument(run_name + ": " + run.poses.source + ":" + std::to_string(p.line) +
-                                    " is a gnss_diff pose while gnss.csv is given: one source per method");
     out.gnss_source = run.gnss->source;
     out.gnss_rows = run.gnss->rows.size();
     for (const auto& e : run.gnss->errors) out.rejected.push_back(e);
   }
 
   const TruthTrajectories truth(run.truth.rows, options.truth);
-  // The recorded poses, plus the gnss_diff outputs when there is gnss.csv.
+  // The recorded poses, plus the gnss_diff outputs when there is gnss.csv. Those replace any
+  // gnss_diff rows of poses.csv (the demo writes its evaluation's into it): the baseline has one
+  // source, its inputs.
   std::vector<PoseRow> with_gnss;
   if (run.gnss) {
-    with_gnss = run.poses.rows;
-    const std::vector<PoseRow> g = gnss_diff_rows(run, options, truth, out);
-    with_gnss.insert(with_gnss.end(), g.begin(), g.end());
+    with_gnss.reserve(run.poses.rows.size());
+    for (const PoseRow& p : run.poses.rows) {
+      if (p.method == "gnss_diff") ++out.gnss_diff_recorded_replaced;
+      else with_gnss.push_back(p);
+    }
+    out.gnss_diff_poses = gnss_diff_rows(run, options, truth, out);
+    with_gnss.insert(with_gnss.end(), out.gnss_diff_poses.begin(), out.gnss_diff_poses.end());
   }
   const std::vector<PoseRow>& pose_rows = run.gnss ? with_gnss : run.poses.rows;
   if (run.fixes) {

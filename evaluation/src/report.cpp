@@ -88,6 +88,7 @@ Json inputs_json(const RunResult& r) {
   j["gnss_diff_instants"] = gnss ? Json(r.gnss_diff_instants) : Json(nullptr);
   j["gnss_diff_without_fix"] = gnss ? Json(r.gnss_diff_without_fix) : Json(nullptr);
   j["gnss_diff_without_heading"] = gnss ? Json(r.gnss_diff_without_heading) : Json(nullptr);
+  j["gnss_diff_recorded_replaced"] = gnss ? Json(r.gnss_diff_recorded_replaced) : Json(nullptr);
   j["rejected_rows"] = r.rejected.size();
   j["unmatched_poses"] = r.unmatched();
   j["unmatched_outside_truth_span"] = r.unmatched_outside_span;
@@ -330,7 +331,11 @@ std::string report_markdown(const Report& report, const std::vector<TargetsCheck
     if (r.link_instants) md << ", " << *r.link_instants << " link instants (" << r.links_source << ")";
     if (!r.gnss_source.empty())
       md << ", " << r.gnss_rows << " GNSS fixes (" << r.gnss_source << "; " << r.gnss_diff_instants
-         << " gnss_diff instants, " << r.gnss_diff_without_fix << " without a fix)";
+         << " gnss_diff instants, " << r.gnss_diff_without_fix << " without a fix"
+         << (r.gnss_diff_recorded_replaced > 0
+                 ? "; they replace the " + std::to_string(r.gnss_diff_recorded_replaced) + " gnss_diff rows of " + r.poses_source
+                 : std::string())
+         << ")";
     md << "; " << r.rejected.size() << " rows rejected; " << r.unmatched() << " poses without truth ("
        << r.unmatched_outside_span << " outside its span, " << r.unmatched_in_gap << " in gaps, "
        << r.unmatched_unknown_station << " unknown station, " << r.unmatched_self << " neighbour = ego).\n";

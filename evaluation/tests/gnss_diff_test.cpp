@@ -142,7 +142,7 @@ TEST(GnssDiff, CarriesMalformedGnssRowsIntoTheRejectedAndKeepsTheRest) {
   EXPECT_EQ(method(r, "gnss_diff").all.errors.count, 10u);
 }
 
-TEST(GnssDiff, NeedsLinksAndRefusesASecondSourceOfTheSameMethod) {
+TEST(GnssDiff, NeedsLinksAndReplacesTheGnssDiffRowsOfPosesCsvByItsOwn) {
   RunInput no_links = gnss_run();
   no_links.links.reset();
   try {
@@ -151,16 +151,31 @@ TEST(GnssDiff, NeedsLinksAndRefusesASecondSourceOfTheSameMethod) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("links.csv"), std::string::npos) << e.what();
   }
+  // A poses.csv that already holds gnss_diff rows (as the demo writes it): with gnss.csv they
+  // are replaced by the outputs computed from it, counted, and the baseline is what it is
+  // without them.
+  const RunResult alone = evaluate_run(gnss_run(), gnss_options());
   RunInput twice = gnss_run();
-  std::istringstream poses(test::poses_csv(test::planned_poses()));  // has gnss_diff rows
+  const auto planned = test::planned_poses();
+  std::istringstream poses(test::poses_csv(planned));
   twice.poses = read_poses(poses, "poses.csv");
-  try {
-    evaluate_run(twice, gnss_options());
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("poses.csv:"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("gnss_diff"), std::string::npos) << e.what();
-  }
+  const auto recorded = static_cast<std::size_t>(std::count_if(
+      twice.poses.rows.begin(), twice.poses.rows.end(), [](const PoseRow& p) { return p.method == "gnss_diff"; }));
+  ASSERT_GT(recorded, 0u) << "the fixture's poses.csv has gnss_diff rows";
+  const RunResult r = evaluate_run(twice, gnss_options());
+  EXPECT_EQ(r.gnss_diff_recorded_replaced, recorded);
+  EXPECT_EQ(alone.gnss_diff_recorded_replaced, 0u);
+  const MethodResult& g = method(r, "gnss_diff");
+  const MethodResult& g_alone = method(alone, "gnss_diff");
+  EXPECT_EQ(g.rows, g_alone.rows);
+  EXPECT_EQ(g.all.errors.count, g_alone.all.errors.count);
+  ASSERT_TRUE(g.all.errors.median_m && g_alone.all.errors.median_m);
+  EXPECT_DOUBLE_EQ(*g.all.errors.median_m, *g_alone.all.errors.median_m);
+  EXPECT_EQ(r.gnss_diff_poses.size(), g_alone.rows);
+  // Without gnss.csv the recorded rows are evaluated as they are.
+  RunInput recorded_only = twice;
+  recorded_only.gnss.reset();
+  EXPECT_EQ(method(evaluate_run(recorded_only, gnss_options()), "gnss_diff").rows, recorded);
   Options o;
   o.gnss_diff_period_s = 0.0;
   EXPECT_THROW(evaluate_run(gnss_run(), o), std::invalid_argument);

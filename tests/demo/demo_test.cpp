@@ -2,7 +2,8 @@
 //  - 10 s of `highway` through libsumo -> DDS -> one localizer per vehicle -> the recorder ->
 //    the evaluation: poses appear, and the report's figures are those recomputed here from the
 //    run's own poses.csv and truth.csv;
-//  - the gnss_diff baseline from the run's gnss.csv is in the report;
+//  - the gnss_diff baseline from the run's gnss.csv is in the report and in poses.csv, and
+//    evaluating those files again gives the same;
 //  - the bridge through libtraci against a `sumo` server this test starts on a free port;
 //  - that server killed mid-run: the bridge names the failure, exits with status 3 and leaves
 //    complete files up to its last whole step;
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "cli_support.hpp"
+#include "v2vlp/evaluation/evaluate.hpp"
 #include "v2vlp/evaluation/inputs.hpp"
 #include "v2vlp/evaluation/truth.hpp"
 
@@ -191,6 +193,30 @@ TEST_F(DemoCommand, ReportsTheGnssDiffBaselineWithTheErrorOfTwoVehiclesGnss) {
   // One fix per vehicle and beacon (20 Hz) and every output at a link instant with both fixes.
   EXPECT_EQ(run.at("inputs").at("gnss_diff_without_fix").get<std::size_t>(), 0u);
   EXPECT_NE(result_->out.find("| gnss_diff |"), std::string::npos) << "in the printed table";
+
+  // poses.csv holds the baseline's outputs beside the localizers' (the report's figures from
+  // them: ReportFiguresEqualThoseRecomputedFromPosesAndTruth), ...
+  const auto poses = ev::read_poses_file(run_dir() + "/poses.csv");
+  const auto count = static_cast<std::size_t>(
+      std::count_if(poses.rows.begin(), poses.rows.end(), [](const ev::PoseRow& p) { return p.method == "gnss_diff"; }));
+  EXPECT_EQ(count, g.at("count").get<std::size_t>());
+  EXPECT_EQ(run.at("inputs").at("gnss_diff_recorded_replaced").get<std::size_t>(), 0u) << "the recorder writes none";
+  // ... and evaluating the run's files again, gnss.csv included, replaces them by the same.
+  ev::RunFiles files;
+  files.scenario = "highway";
+  files.fleet = "single";
+  files.poses_path = run_dir() + "/poses.csv";
+  files.truth_path = run_dir() + "/truth.csv";
+  files.links_path = run_dir() + "/links.csv";
+  files.gnss_path = run_dir() + "/gnss.csv";
+  const ev::RunResult again = ev::evaluate_run(ev::load_run(files), ev::Options{});
+  EXPECT_EQ(again.gnss_diff_recorded_replaced, count);
+  const auto it = std::find_if(again.methods.begin(), again.methods.end(),
+                               [](const ev::MethodResult& m) { return m.method == "gnss_diff"; });
+  ASSERT_NE(it, again.methods.end());
+  EXPECT_EQ(it->all.errors.count, count);
+  ASSERT_TRUE(it->all.errors.median_m.has_value());
+  expect_close(*it->all.errors.median_m, median, "gnss_diff median_m evaluated again");
 }
 
 // --- the bridge through libtraci ---

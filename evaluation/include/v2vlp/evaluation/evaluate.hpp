@@ -34,7 +34,10 @@
 //    with the truth's gap rules), rotated into the ego's body frame with the ego's TRUE
 //    heading from truth.csv: this baseline gets the heading for free. An instant without a fix
 //    of either vehicle gives no output (it lowers the coverage). Its error, coverage and every
-//    statistic are then computed as for any method in poses.csv.
+//    statistic are then computed as for any method in poses.csv. These outputs replace any
+//    gnss_diff rows in poses.csv (RunResult::gnss_diff_recorded_replaced counts them): the demo
+//    writes its evaluation's outputs there, and evaluating that file again with gnss.csv gives
+//    the same. Without gnss.csv, poses.csv's gnss_diff rows are evaluated as they are.
 //  - fixed_lights (only with fixes.csv): each vehicle's own world position from the fixed
 //    lights its roof photodiode sees, not a relative pose. Its error is the distance between
 //    the fix and the station's TRUE centre interpolated from truth.csv at the fix's time (a fix
@@ -190,6 +193,10 @@ struct RunResult {
   // gnss_diff: link instants after thinning, and those without a GNSS fix of either vehicle
   // or without the ego's true heading (no output there).
   std::size_t gnss_diff_instants = 0, gnss_diff_without_fix = 0, gnss_diff_without_heading = 0;
+  // gnss_diff rows of poses.csv that the outputs computed from gnss.csv replaced (a poses.csv
+  // the demo wrote holds its evaluation's), and those outputs, in poses.csv's row form (line 0).
+  std::size_t gnss_diff_recorded_replaced = 0;
+  std::vector<PoseRow> gnss_diff_poses;
   // Poses and fixes without truth at their time.
   std::size_t unmatched_outside_span = 0, unmatched_in_gap = 0, unmatched_unknown_station = 0,
               unmatched_self = 0;  // neighbour == ego: not a relative pose
@@ -210,9 +217,8 @@ struct Report {
 };
 
 // Evaluates every run. Throws std::invalid_argument for invalid options, an empty scenario or
-// fleet name, the same (scenario, fleet) twice, gnss without links, gnss together with
-// gnss_diff rows in poses.csv (two sources of one method), a method in both poses.csv and
-// fixes.csv, or a light map without lights.
+// fleet name, the same (scenario, fleet) twice, gnss without links, a method in both
+// poses.csv and fixes.csv, or a light map without lights.
 Report evaluate(const std::vector<RunInput>& runs, const Options& options);
 RunResult evaluate_run(const RunInput& run, const Options& options);
 
