@@ -4,10 +4,26 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "v2vlp/localization/angles.hpp"
 
 namespace v2vlp {
+namespace {
+// sin and cos of a / 2: by their series for |a| < 0.2 rad (the first terms left out are below
+// 3e-17), else by sincos. A segment between beacons 10-50 ms apart turns by milliradians.
+void half_angle(double a, double* s, double* c) {
+  const double h = 0.5 * a;
+  if (!(std::abs(h) < 0.1)) {
+    *s = std::sin(h);
+    *c = std::cos(h);
+    return;
+  }
+  const double h2 = h * h;
+  *s = h * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
+  *c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
+}
+}  // namespace
 
 LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, double reference_time_s)
     : LocalTrajectory(beacons, reference_time_s, Options{}) {}
@@ -27,53 +43,81 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   const int n = static_cast<int>(beacons.size());
   // Unwrap the headings along the window (a vehicle does not turn by pi between beacons).
   yaw0_ = beacons.front().yaw;
-  Eigen::VectorXd unwrapped(n);
+  std::vector<double> unwrapped(static_cast<std::size_t>(n));
+  times_.reserve(static_cast<std::size_t>(n));
   double prev = 0.0;
   for (int i = 0; i < n; ++i) {
     prev += i == 0 ? 0.0 : angle_diff(beacons[i - 1].yaw, beacons[i].yaw);
-    unwrapped[i] = prev;
+    unwrapped[static_cast<std::size_t>(i)] = prev;
     times_.push_back(beacons[i].time_s);
   }
-  // Least-squares polynomial of the heading in (t - t_ref), scaled to the window so that the
-  // Vandermonde matrix stays well conditioned; never more terms than beacons.
+  // Least-squares polynomial of the heading in x = (t - t_ref) / scale, scaled to the window so
+  // that the monomials on [-1, 0] stay well conditioned (the normal equations' condition number
+  // is below 2e4 for a cubic over evenly spread beacons: 1e-12 of the coefficients, against a
+  // compass noise of 1e-2 rad); never more terms than beacons. The normal equations are formed
+  // directly (a service builds two trajectories from ~100 pseudo-beacons per window update),
+  // and their pseudo-inverse is also the fit's unit covariance.
   const int terms = std::min(options.heading_polynomial_degree + 1, n);
   const double scale = std::max(1e-3, times_.back() - times_.front());
-  Eigen::MatrixXd a(n, terms);
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
+  Small ata = Small::Zero(terms, terms);
+  SmallVec aty = SmallVec::Zero(terms), row(terms);
   for (int i = 0; i < n; ++i) {
-    const double x = (times_[i] - t_ref) / scale;
+    const double x = (times_[static_cast<std::size_t>(i)] - t_ref) / scale;
     double p = 1.0;
-    for (int j = 0; j < terms; ++j, p *= x) a(i, j) = p;
+    for (int j = 0; j < terms; ++j, p *= x) row[j] = p;
+    // The lower triangle by hand: at most ten products, where Eigen's rank update dispatches a
+    // general kernel per beacon.
+    for (int a = 0; a < terms; ++a) {
+      for (int b = 0; b <= a; ++b) ata(a, b) += row[a] * row[b];
+      aty[a] += unwrapped[static_cast<std::size_t>(i)] * row[a];
+    }
   }
-  coeffs_ = a.colPivHouseholderQr().solve(unwrapped);
-  if (n > terms) residual_rms_ = std::sqrt((a * coeffs_ - unwrapped).squaredNorm() / (n - terms));
+  ata.triangularView<Eigen::StrictlyUpper>() = ata.transpose();
+  const Small ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
+  const SmallVec scaled = ata_inv * aty;
+  if (n > terms) {
+    double rss = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double x = (times_[static_cast<std::size_t>(i)] - t_ref) / scale;
+      double y = 0.0;
+      for (int j = terms - 1; j >= 0; --j) y = y * x + scaled[j];
+      rss += (y - unwrapped[static_cast<std::size_t>(i)]) * (y - unwrapped[static_cast<std::size_t>(i)]);
+    }
+    residual_rms_ = std::sqrt(rss / (n - terms));
+  }
   // Back to powers of (t - t_ref): c_j = c'_j / scale^j, and the covariance likewise.
-  Eigen::VectorXd unscale(terms);
+  SmallVec unscale(terms);
   for (int j = 0; j < terms; ++j) unscale[j] = std::pow(scale, -j);
-  coeffs_ = coeffs_.cwiseProduct(unscale);
-  const Eigen::MatrixXd ata = a.transpose() * a;
-  const Eigen::MatrixXd ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
+  coeffs_ = scaled.cwiseProduct(unscale);
   unit_covariance_ = unscale.asDiagonal() * ata_inv * unscale.asDiagonal();
 
-  // Integrate the displacements with the smoothed headings.
+  // Integrate the displacements with the smoothed headings. Each displacement turns by the
+  // heading at its segment's start, carried from beacon to beacon by the segment's heading change
+  // (its cosine and sine from the half angle's, which the arc needs anyway): one sincos in all,
+  // not one per beacon; the rounding this accumulates is ~1e-16 rad per beacon.
   positions_.resize(n);
   yaws_.resize(n);
   positions_[0] = Eigen::Vector2d::Zero();
   for (int i = 0; i < n; ++i) yaws_[i] = angle_diff(yaw0_, smoothed_yaw(times_[i]));
-  for (int i = 1; i < n; ++i) {
-    Pose2 prev_pose{positions_[i - 1], yaws_[i - 1]};
-    positions_[i] = prev_pose.position + prev_pose.rotation() * beacons[i].displacement;
-  }
   segments_.resize(n > 1 ? n - 1 : 0);
+  double c = std::cos(yaws_[0]), sn = std::sin(yaws_[0]);
   for (int i = 0; i + 1 < n; ++i) {
     Segment& seg = segments_[i];
+    seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
+    half_angle(seg.dpsi, &seg.half_sin, &seg.half_cos);
+    const Eigen::Vector2d& d = beacons[i + 1].displacement;
+    positions_[i + 1] = positions_[i] + Eigen::Vector2d(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
+    const double cd = 1.0 - 2.0 * seg.half_sin * seg.half_sin, sd = 2.0 * seg.half_sin * seg.half_cos;
+    const double c_next = c * cd - sn * sd;
+    sn = sn * cd + c * sd;
+    c = c_next;
     const Eigen::Vector2d chord = positions_[i + 1] - positions_[i];
     seg.length = chord.norm();
     // The rotation taking x onto the chord: its columns are the chord's direction and its normal.
     const Eigen::Vector2d along = seg.length > 0.0 ? Eigen::Vector2d(chord / seg.length) : Eigen::Vector2d::UnitX();
     seg.chord_rotation << along.x(), -along.y(), along.y(), along.x();
-    seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
-    seg.half_sin = std::sin(0.5 * seg.dpsi);
-    seg.half_cos = std::cos(0.5 * seg.dpsi);
   }
   ref_pose_ = integrated_pose(t_ref);
   ref_rotation_t_ = ref_pose_.rotation().transpose();

@@ -104,14 +104,16 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   if (!options_.range_change || s2.tx_segment == 0 || s2.rx_segment == 0) return std::nullopt;
   if (s2.time_s - link.last_range_change_s < options_.range_change_period_s) return std::nullopt;
   const Eigen::Vector2d v2 = link_vector(s2);
+  const double led_yaw2 = led_yaw(s2), pd_yaw2 = pd_yaw(s2);
   const MatchedSample* partner = nullptr;
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // v2 - v1
-  for (const auto& s1 : link.history) {
+  for (const auto& past : link.history) {
+    const MatchedSample& s1 = past.sample;
     if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
-    const double rotation = std::max(std::abs(angle_diff(led_yaw(s1), led_yaw(s2))),
-                                     std::abs(angle_diff(pd_yaw(s1), pd_yaw(s2))));
+    const double rotation = std::max(std::abs(angle_diff(past.led_yaw, led_yaw2)),
+                                     std::abs(angle_diff(past.pd_yaw, pd_yaw2)));
     if (rotation > options_.max_range_change_rotation_rad) continue;
-    const Eigen::Vector2d d = v2 - link_vector(s1);
+    const Eigen::Vector2d d = v2 - past.link_vector;
     if (d.norm() < options_.min_range_change_m || d.norm() <= delta.norm()) continue;
     partner = &s1;
     delta = d;
@@ -275,21 +277,22 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
   std::vector<RelativePoseEstimate> out;
   Link& link = links_[std::make_tuple(s2.detector_id, s2.tx_station_id, s2.led_id)];
   auto& history = link.history;
-  while (!history.empty() && history.front().time_s < s2.time_s - options_.max_pair_dt_s) history.pop_front();
+  while (!history.empty() && history.front().sample.time_s < s2.time_s - options_.max_pair_dt_s) history.pop_front();
 
   const double led_yaw2 = led_yaw(s2);
   const double pd_yaw2 = pd_yaw(s2);
   const MatchedSample* best = nullptr;
   double best_rotation = 0.0;
   bool any_moved = false;
+  const Eigen::Vector2d v2 = link_vector(s2);
   if (s2.tx_segment != 0 && s2.rx_segment != 0) {
-    const Eigen::Vector2d v2 = link_vector(s2);
-    for (const auto& s1 : history) {
+    for (const auto& past : history) {
+      const MatchedSample& s1 = past.sample;
       if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
-      const double rotation = std::max(std::abs(angle_diff(led_yaw(s1), led_yaw2)),
-                                       std::abs(angle_diff(pd_yaw(s1), pd_yaw2)));
+      const double rotation = std::max(std::abs(angle_diff(past.led_yaw, led_yaw2)),
+                                       std::abs(angle_diff(past.pd_yaw, pd_yaw2)));
       if (rotation < options_.min_rotation_rad || rotation <= best_rotation) continue;
-      if ((link_vector(s1) - v2).norm() > options_.max_relative_motion_m) {
+      if ((past.link_vector - v2).norm() > options_.max_relative_motion_m) {
         any_moved = true;
         continue;
       }
@@ -336,7 +339,7 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
       case SolveStatus::invalid: ++stats_.invalid; break;
     }
   }
-  history.push_back(s2);
+  history.push_back({s2, v2, led_yaw2, pd_yaw2});
   return out;
 }
 

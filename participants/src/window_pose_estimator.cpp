@@ -150,8 +150,15 @@ std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& 
   if (n.instants.empty() || s.time_s > n.instants.back().time_s + kTimeEpsilon) {
     // The previous instant is complete: estimate at it, then open the new one.
     if (!n.instants.empty()) update(s.tx_station_id, n, out);
-    n.instants.push_back(Instant{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
-                                 s.tx_segment, s.rx_odometry_variance, s.tx_odometry_variance, {}});
+    Instant next{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
+                 s.tx_segment, s.rx_odometry_variance, s.tx_odometry_variance, {}};
+    if (!n.instants.empty()) {
+      // The odometry is in world axes from the compass: back into the previous instant's body frame.
+      const Instant& p = n.instants.back();
+      next.rx_step = rot(-p.rx_yaw) * (next.rx_odometry - p.rx_odometry);
+      next.tx_step = rot(-p.tx_yaw) * (next.tx_odometry - p.tx_odometry);
+    }
+    n.instants.push_back(std::move(next));
     while (n.instants.front().time_s < s.time_s - options_.window_s - kTimeEpsilon ||
            n.instants.size() > static_cast<std::size_t>(options_.max_instants))
       n.instants.pop_front();
@@ -228,10 +235,8 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
       eb.yaw = i.rx_yaw;
       nb.yaw = i.tx_yaw;
       if (k > from) {
-        // The odometry is in world axes from the compass: back into the previous instant's body frame.
-        const Instant& p = n.instants[k - 1];
-        eb.displacement = rot(-p.rx_yaw) * (i.rx_odometry - p.rx_odometry);
-        nb.displacement = rot(-p.tx_yaw) * (i.tx_odometry - p.tx_odometry);
+        eb.displacement = i.rx_step;
+        nb.displacement = i.tx_step;
       }
       ego_b->push_back(eb);
       nb_b->push_back(nb);

@@ -133,8 +133,15 @@ class TwoSampleEstimator final : public PoseEstimator {
  private:
   TwoSampleEstimatorOptions options_;
   EstimatorStats stats_;
+  // A sample kept for pairing, with what every later sample compares against it (each would
+  // otherwise turn both vehicles' mounts into world axes again: two sincos per kept sample).
+  struct PastSample {
+    MatchedSample sample;
+    Eigen::Vector2d link_vector;  // LED -> photodiode, world axes (odometry origins)
+    double led_yaw, pd_yaw;       // world yaws of the LED's and the photodiode's boresights
+  };
   struct Link {
-    std::deque<MatchedSample> history;
+    std::deque<PastSample> history;
     double last_range_change_s = -1e300;
   };
   // A range-change pose from the best partner in the link's history (the farthest moved), if any;

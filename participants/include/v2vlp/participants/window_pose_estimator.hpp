@@ -162,6 +162,9 @@ class WindowPoseEstimator final : public PoseEstimator {
     std::uint64_t rx_segment, tx_segment;
     double rx_odometry_variance, tx_odometry_variance;
     std::vector<RssObservation> readings;
+    // Each vehicle's displacement since the previous instant, in that instant's body frame: its
+    // pseudo-beacon's, formed once (every window update that holds the instant asks for it).
+    Eigen::Vector2d rx_step = Eigen::Vector2d::Zero(), tx_step = Eigen::Vector2d::Zero();
   };
   struct Previous {
     double time_s;
