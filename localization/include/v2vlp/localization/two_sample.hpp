@@ -108,6 +108,7 @@ class TwoSampleSolver {
     double lo, hi;    // the bearings facing both, inset from the ends
     double bearing;   // where the angular gain is largest
     double log_gain;  // ln(cos^m(phi) cos(theta)) there
+    double curvature;  // -d^2 ln(gain) / d bearing^2 there: m / cos^2(phi) + 1 / cos^2(theta)
   };
   // What every range change of one pair of readings shares: sample 2's yaws and the angular
   // gain's peak for them (nullopt: no bearing faces both). The two functions above compute it on
