@@ -949,6 +949,9 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
   // pair share the channel constants: compute each once.
   struct PairConstants {
     std::uint32_t led, det;
+    const MountedEmitter* emitter;  // nullptr: an unknown id (det too)
+    const DetectorModel* detector;
+    bool forms_channel;             // false: the emitter's parameters form no channel with it
     double k, m, n, fov, cos_fov;
     Eigen::Vector2d led_dir;  // the LED's boresight in the neighbour's body frame
   };
@@ -959,10 +962,35 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     p.nn = std::min(Prepared::kMaxNuisance, problem.neighbour_motion->heading_terms() - 1);
   }
   p.usable.reserve(problem.observations.size());
+  // The pair of each reading, looked up once per pair (the readings cycle through a few): its
+  // ids resolved, its channel formed, or why its readings are left out.
+  const auto pair_of = [&](const RssObservation& o) -> std::size_t {
+    for (std::size_t i = 0; i < pairs.size(); ++i)
+      if (pairs[i].led == o.led_id && pairs[i].det == o.detector_id) return i;
+    PairConstants pc{o.led_id, o.detector_id, problem.neighbour->find_emitter(o.led_id), find_detector(o.detector_id),
+                     false, 0.0, 0.0, 0.0, 0.0, 0.0, Eigen::Vector2d::Zero()};
+    if (pc.emitter && pc.detector) {
+      // The emitter comes from the neighbour's beacons: data, not configuration. One that forms
+      // no channel with this detector (non-finite or vanishing constants) leaves its readings out.
+      try {
+        const Channel ch(pc.emitter->emitter, pc.detector->mounted.detector);
+        pc.forms_channel = true;
+        pc.k = ch.k();
+        pc.m = ch.lambertian_order();
+        pc.n = ch.noise_w();
+        pc.fov = ch.fov_rad();
+        pc.cos_fov = std::cos(ch.fov_rad());
+        pc.led_dir = Eigen::Vector2d(std::cos(pc.emitter->boresight_rad), std::sin(pc.emitter->boresight_rad));
+      } catch (const std::invalid_argument&) {
+      }
+    }
+    pairs.push_back(pc);
+    return pairs.size() - 1;
+  };
   for (const auto& o : problem.observations) {
-    const DetectorModel* det = find_detector(o.detector_id);
-    const MountedEmitter* led = problem.neighbour->find_emitter(o.led_id);
-    if (!det || !led) {
+    const std::size_t pi = pair_of(o);
+    const PairConstants& pc = pairs[pi];
+    if (!pc.emitter || !pc.detector) {
       ++unknown;
       continue;
     }
@@ -974,23 +1002,11 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       ++saturated;
       continue;
     }
-    auto pc = std::find_if(pairs.begin(), pairs.end(), [&](const PairConstants& c) { return c.led == o.led_id && c.det == o.detector_id; });
-    if (pc == pairs.end()) {
-      // The emitter comes from the neighbour's beacons: data, not configuration. One that forms
-      // no channel with this detector (non-finite or vanishing constants) leaves its readings out.
-      std::optional<Channel> ch;
-      try {
-        ch.emplace(led->emitter, det->mounted.detector);
-      } catch (const std::invalid_argument&) {
-        ++invalid_emitter;
-        continue;
-      }
-      pairs.push_back({o.led_id, o.detector_id, ch->k(), ch->lambertian_order(), ch->noise_w(), ch->fov_rad(),
-                       std::cos(ch->fov_rad()),
-                       Eigen::Vector2d(std::cos(led->boresight_rad), std::sin(led->boresight_rad))});
-      pc = pairs.end() - 1;
+    if (!pc.forms_channel) {
+      ++invalid_emitter;
+      continue;
     }
-    p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pc - pairs.begin()), led, det});
+    p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pi), pc.emitter, pc.detector});
   }
   p.readings = static_cast<int>(p.usable.size());
   if (merge && options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p);
