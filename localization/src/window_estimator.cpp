@@ -640,7 +640,7 @@ bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_r
     const Eigen::LLT<NormalMat> llt(hoo);
     bool regular = llt.info() == Eigen::Success;
     for (int a = 0; regular && a < dim - 1; ++a) {
-        const double l = llt.matrixLLT()(a, a);
+      const double l = llt.matrixLLT()(a, a);
       regular = l * l > kMinPivot * hoo(a, a);
     }
     if (regular) {
