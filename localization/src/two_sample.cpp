@@ -102,12 +102,14 @@ double refine_root(F f, double a, double b, double fa, double fb) {
 constexpr double kNewtonTol = 4.0 * std::numeric_limits<double>::epsilon();
 template <class F>
 double concave_branch_root(F hs, double outer, double inner, double guess) {
-  double x = std::clamp(guess, std::min(outer, inner), std::max(outer, inner));
+  // A guess that is not a number starts at the bracket's middle; a value that is not a number
+  // (not expected inside the arc) moves no bound and gets a bisection.
+  double x = std::isfinite(guess) ? std::clamp(guess, std::min(outer, inner), std::max(outer, inner)) : 0.5 * (outer + inner);
   for (std::uintmax_t i = 0; i < kMaxRootIterations; ++i) {
     const auto [f, slope] = hs(x);
     if (f == 0.0) return x;
     if (f < 0.0) outer = x;
-    else inner = x;
+    else if (f > 0.0) inner = x;
     const double step = -f / slope, tol = kNewtonTol * std::max(1.0, std::abs(x));
     // A step this small is rounding (it may land on a bound: the root is there).
     if (std::abs(step) <= tol) return x + step;
