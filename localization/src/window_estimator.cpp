@@ -322,6 +322,13 @@ double row_remainder(const WindowEstimator::Prepared& p, const WindowEstimator::
   return 0.5 * (first + p.instants[static_cast<std::size_t>(r.twin_instant)].odometry_remainder);
 }
 
+// A row's noise with what the odometry modes leave of the walk (row_remainder, per axis [m^2]):
+// the receiver's, and that variance times the squared gradient of the reading with respect to
+// the position (grad: the row's gradient at the state of the evaluation).
+double row_sigma_with_remainder(const WindowEstimator::Prepared::Row& r, double remainder, const GradRow& grad) {
+  return std::sqrt(r.sigma_reading * r.sigma_reading + remainder * grad.head<2>().squaredNorm());
+}
+
 // The prior's residuals at a state (heading wrapped).
 StateVec prior_residuals(const WindowEstimator::Prepared& p, const StateVec& x) {
   StateVec e = x.segment(p.prior_offset, p.dim() - p.prior_offset);
@@ -562,7 +569,7 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
     const double predicted = predict_row(p, r, st, &g);
     const double remainder = row_remainder(p, r);
     if (remainder > 0.0) {
-      r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
+      r.sigma = row_sigma_with_remainder(r, remainder, g);
       log_det += 2.0 * std::log(r.sigma / r.sigma_reading);
     }
     const double e = (predicted - r.z) / r.sigma;
@@ -757,7 +764,7 @@ void add_odometry_remainder(WindowEstimator::Prepared* p, const StateVec& x) {
     const double remainder = row_remainder(*p, r);
     if (!(remainder > 0.0)) continue;
     predict_row(*p, r, st, &g);
-    r.sigma = std::sqrt(r.sigma_reading * r.sigma_reading + remainder * g.head<2>().squaredNorm());
+    r.sigma = row_sigma_with_remainder(r, remainder, g);
   }
 }
 
