@@ -449,11 +449,7 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
   if (!peak) return with_status(std::move(s), SolveStatus::no_solution, "no bearing faces both the LED and the photodiode");
   const double lo = peak->lo, hi = peak->hi, b_max = peak->bearing;
   const double mm = channel_.lambertian_order();
-  const auto log_gain = [&](double b) {
-    return mm * std::log(std::cos(b + kPi - m.led_yaw2)) + std::log(std::cos(b - m.pd_yaw2));
-  };
-  const auto h = [&](double b) { return log_gain(b) - log_target; };
-  // h and its slope d ln g / db = -m tan(phi) - tan(theta), for Newton.
+  // h = ln g - ln(target) and its slope d ln g / db = -m tan(phi) - tan(theta), for Newton.
   const auto h_slope = [&](double b) {
     const double x = b + kPi - m.led_yaw2, y = b - m.pd_yaw2;
     const double cx = std::cos(x), sx = std::sin(x), cy = std::cos(y), sy = std::sin(y);
@@ -469,11 +465,11 @@ TwoSampleSolution TwoSampleSolver::solve_range_change(const TwoSampleMeasurement
     roots.push_back(b_max);  // aligned: the mirror pair collapses into one solution
   } else if (h_max > 0.0) {
     if (b_max > lo) {
-      const double h_lo = h(lo);
+      const double h_lo = h_slope(lo).first;
       if (h_lo < 0.0) roots.push_back(concave_branch_root(h_slope, lo, b_max, b_max - reach));
     }
     if (b_max < hi) {
-      const double h_hi = h(hi);
+      const double h_hi = h_slope(hi).first;
       if (h_hi < 0.0) roots.push_back(concave_branch_root(h_slope, hi, b_max, b_max + reach));
     }
   }

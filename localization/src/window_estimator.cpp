@@ -94,9 +94,7 @@ struct WindowEstimator::Prepared {
     double time_s, rss_w;
     double time_spread_s;  // standard deviation of the merged readings' times (0: one reading)
     int count;
-    int pair;  // index into prepare()'s pair constants
-    const MountedEmitter* led;
-    const DetectorModel* det;
+    int pair;  // index into prepare()'s pair constants (its emitter and detector among them)
     // Merged: sum of the squared deviations of the readings from their mean (beyond their
     // slope and curvature in time, whose shares are imputed) [W^2] and its degrees of freedom.
     double scatter_w2 = 0.0;
@@ -1013,7 +1011,7 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
       ++invalid_emitter;
       continue;
     }
-    p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pi), pc.emitter, pc.detector});
+    p.usable.push_back({o.time_s, o.rss_w, 0.0, 1, static_cast<int>(pi)});
   }
   p.readings = static_cast<int>(p.usable.size());
   if (merge && options_.merge_readings_s > 0.0) merge_readings(problem.reference_time_s, options_.merge_readings_s, &p);
@@ -1055,8 +1053,8 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
   };
   for (const Prepared::Reading& o : p.usable) {
     const PairConstants* pc = &pairs[static_cast<std::size_t>(o.pair)];
-    const MountedEmitter* led = o.led;
-    const DetectorModel* det = o.det;
+    const MountedEmitter* led = pc->emitter;
+    const DetectorModel* det = pc->detector;
     Prepared::Row r;
     // The LED = neighbour centre + R(yaw) mount: it moves with the centre and swings with the yaw.
     const auto place = [&](int instant, Eigen::Vector2d* led_pos, Eigen::Vector2d* swing, Eigen::Vector2d* led_dir) {

@@ -98,24 +98,23 @@ constexpr double kRangeChangeShrink = 0.97;
 constexpr double kSameCandidateM = 1e-6;
 }  // namespace
 
-std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const MatchedSample& s2, Link& link,
+std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const PastSample& now, Link& link,
                                                                           bool& paired) {
+  const MatchedSample& s2 = now.sample;
   paired = false;
   if (!options_.range_change || s2.tx_segment == 0 || s2.rx_segment == 0) return std::nullopt;
   if (s2.time_s - link.last_range_change_s < options_.range_change_period_s) return std::nullopt;
-  const Eigen::Vector2d v2 = link_vector(s2);
-  const double led_yaw2 = led_yaw(s2), pd_yaw2 = pd_yaw(s2);
-  const MatchedSample* partner = nullptr;
+  const PastSample* partner = nullptr;
   Eigen::Vector2d delta = Eigen::Vector2d::Zero();  // v2 - v1
   for (const auto& past : link.history) {
     const MatchedSample& s1 = past.sample;
     if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
-    const double rotation = std::max(std::abs(angle_diff(past.led_yaw, led_yaw2)),
-                                     std::abs(angle_diff(past.pd_yaw, pd_yaw2)));
+    const double rotation = std::max(std::abs(angle_diff(past.led_yaw, now.led_yaw)),
+                                     std::abs(angle_diff(past.pd_yaw, now.pd_yaw)));
     if (rotation > options_.max_range_change_rotation_rad) continue;
-    const Eigen::Vector2d d = v2 - past.link_vector;
+    const Eigen::Vector2d d = now.link_vector - past.link_vector;
     if (d.norm() < options_.min_range_change_m || d.norm() <= delta.norm()) continue;
-    partner = &s1;
+    partner = &past;
     delta = d;
   }
   if (!partner) return std::nullopt;
@@ -123,11 +122,11 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   link.last_range_change_s = s2.time_s;
 
   TwoSampleMeasurement m;
-  m.led_yaw1 = led_yaw(*partner);
-  m.pd_yaw1 = pd_yaw(*partner);
-  m.rss1_w = partner->rss_w;
-  m.led_yaw2 = led_yaw(s2);
-  m.pd_yaw2 = pd_yaw(s2);
+  m.led_yaw1 = partner->led_yaw;
+  m.pd_yaw1 = partner->pd_yaw;
+  m.rss1_w = partner->sample.rss_w;
+  m.led_yaw2 = now.led_yaw;
+  m.pd_yaw2 = now.pd_yaw;
   m.rss2_w = s2.rss_w;
   // First as if the motion were radial (receding when the light grew fainter): |eps| = |delta|.
   // A motion at an angle beta to the bearing changes the range by only |delta| cos(beta), and a
@@ -137,7 +136,7 @@ std::optional<RelativePoseEstimate> TwoSampleEstimator::range_change_pose(const 
   // Sample 2's geometry, shared by every solve of this pair (only eps changes).
   const TwoSampleSolver::RangeChangeGeometry geometry = solver.range_change_geometry(m);
   const std::optional<double> edge = solver.max_range_change(m, geometry);
-  double eps = s2.rss_w < partner->rss_w ? delta.norm() : -delta.norm();
+  double eps = s2.rss_w < partner->sample.rss_w ? delta.norm() : -delta.norm();
   // A radial motion past the edge is impossible: the shrinks that cannot have a solution are
   // skipped without solving (the same first guess as trying each).
   int shrinks = 0;
@@ -279,43 +278,41 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
   auto& history = link.history;
   while (!history.empty() && history.front().sample.time_s < s2.time_s - options_.max_pair_dt_s) history.pop_front();
 
-  const double led_yaw2 = led_yaw(s2);
-  const double pd_yaw2 = pd_yaw(s2);
-  const MatchedSample* best = nullptr;
+  // The new sample as it will be kept: both passes over the history compare against it.
+  const PastSample now{s2, link_vector(s2), led_yaw(s2), pd_yaw(s2)};
+  const PastSample* best = nullptr;
   double best_rotation = 0.0;
   bool any_moved = false;
-  const Eigen::Vector2d v2 = link_vector(s2);
   if (s2.tx_segment != 0 && s2.rx_segment != 0) {
     for (const auto& past : history) {
       const MatchedSample& s1 = past.sample;
       if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
-      const double rotation = std::max(std::abs(angle_diff(past.led_yaw, led_yaw2)),
-                                       std::abs(angle_diff(past.pd_yaw, pd_yaw2)));
+      const double rotation = std::max(std::abs(angle_diff(past.led_yaw, now.led_yaw)),
+                                       std::abs(angle_diff(past.pd_yaw, now.pd_yaw)));
       if (rotation < options_.min_rotation_rad || rotation <= best_rotation) continue;
-      if ((past.link_vector - v2).norm() > options_.max_relative_motion_m) {
+      if ((past.link_vector - now.link_vector).norm() > options_.max_relative_motion_m) {
         any_moved = true;
         continue;
       }
-      best = &s1;
+      best = &past;
       best_rotation = rotation;
     }
   }
   if (!best) {
     bool paired = false;
-    if (auto e = range_change_pose(s2, link, paired)) {
+    if (auto e = range_change_pose(now, link, paired)) {
       ++stats_.solved;
       out.push_back(std::move(*e));
     } else if (!paired) {
       ++(any_moved ? stats_.moved : stats_.unpaired);
     }
   } else {
-    const MatchedSample& s1 = *best;
     TwoSampleMeasurement m;
-    m.led_yaw1 = led_yaw(s1);
-    m.pd_yaw1 = pd_yaw(s1);
-    m.rss1_w = s1.rss_w;
-    m.led_yaw2 = led_yaw2;
-    m.pd_yaw2 = pd_yaw2;
+    m.led_yaw1 = best->led_yaw;
+    m.pd_yaw1 = best->pd_yaw;
+    m.rss1_w = best->sample.rss_w;
+    m.led_yaw2 = now.led_yaw;
+    m.pd_yaw2 = now.pd_yaw;
     m.rss2_w = s2.rss_w;
     // The channel of sample 2's parameters: the neighbour's latest beacon describes its LED.
     const TwoSampleSolver solver(Channel(s2.emitter.emitter, s2.detector.detector), options_.solver);
@@ -339,7 +336,7 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
       case SolveStatus::invalid: ++stats_.invalid; break;
     }
   }
-  history.push_back({s2, v2, led_yaw2, pd_yaw2});
+  history.push_back(now);
   return out;
 }
 

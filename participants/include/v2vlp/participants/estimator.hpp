@@ -146,7 +146,8 @@ class TwoSampleEstimator final : public PoseEstimator {
   };
   // A range-change pose from the best partner in the link's history (the farthest moved), if any;
   // `paired`: a partner was found, and the outcome counted in stats_.
-  std::optional<RelativePoseEstimate> range_change_pose(const MatchedSample& s2, Link& link, bool& paired);
+  // now: the new sample with its link vector and yaws (as it will be kept).
+  std::optional<RelativePoseEstimate> range_change_pose(const PastSample& now, Link& link, bool& paired);
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, Link> links_;  // (detector, tx, led)
 };
 
