@@ -546,6 +546,7 @@ struct TrackLinearisation {
   NormalMat information;  // the readings' J^T J, no prior, no robust loss
   NormalMat h;            // robust J^T J with the prior
   StateVec b;
+  bool robust_rows = false;  // some row beyond the Huber threshold: h is not information + prior
   double chi2 = 0.0, cost = 0.0;
 };
 
@@ -581,49 +582,90 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
   out->information = gram(jac);
   out->h = out->information;
   if (robust_rows) {
-    for (Eigen::Index i = 0; i < m; ++i)
-      if (scale[i] != 1.0) out->h.noalias() += (scale[i] * scale[i] - 1.0) * jac.row(i).transpose() * jac.row(i);
+    // Each row beyond the threshold weighs scale^2 in h: its outer product's lower triangle by
+    // hand (Eigen's run-time-size outer product costs several times these n (n + 1) / 2 products).
+    for (Eigen::Index i = 0; i < m; ++i) {
+      if (scale[i] == 1.0) continue;
+      const double w = scale[i] * scale[i] - 1.0;
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const double wc = w * jac(i, c);
+        for (Eigen::Index r = c; r < n; ++r) out->h(r, c) += wc * jac(i, r);
+      }
+    }
+    for (Eigen::Index c = 1; c < n; ++c)
+      for (Eigen::Index r = 0; r < c; ++r) out->h(r, c) = out->h(c, r);
   }
   out->b.noalias() = jac.transpose() * res;
   chi2 += add_prior(p, x, &out->h, &out->b);
   out->chi2 = chi2;
   out->cost = chi2 + log_det;
+  out->robust_rows = robust_rows;
+}
+
+// The first `columns` columns of the inverse of a Cholesky factor L (the lower triangle of
+// `factor`), by forward substitution; the rest zero. Written out: Eigen's blocked triangular
+// solver spends ~20 k instructions on a 17 x 17 identity, several times this loop.
+template <typename Mat>
+Mat inverse_factor_columns(const Mat& factor, Eigen::Index columns) {
+  const Eigen::Index n = factor.rows();
+  Mat x = Mat::Zero(n, n);
+  for (Eigen::Index j = 0; j < columns; ++j) {
+    x(j, j) = 1.0 / factor(j, j);
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double s = 0.0;
+      for (Eigen::Index k = j; k < i; ++k) s += factor(i, k) * x(k, j);
+      x(i, j) = -s / factor(i, i);
+    }
+  }
+  return x;
+}
+
+// The leading 3 x 3 block of h^-1 = L^-T L^-1 from the first three columns of L^-1.
+Eigen::Matrix3d leading_inverse_block(const NormalMat& l_inv) {
+  Eigen::Matrix3d c;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b <= a; ++b) c(a, b) = c(b, a) = l_inv.col(a).dot(l_inv.col(b));
+  return c;
 }
 
 // Covariance of x, y, heading (the leading 3x3 block of h^-1) from a symmetric information
-// matrix, or nullopt when h is (numerically) singular. The test is on the matrix scaled to unit
+// matrix, or nullopt when h is (numerically) singular. The test is on the matrix A scaled to unit
 // diagonal, so that metres and radians compare: its smallest eigenvalue is 1 for independent
 // directions and 0 when one direction is a combination of the others. Below 1e-10 the weakest
-// combination is known 1e5 times worse than the axes suggest: no fix at all. Only three columns
-// of the inverse are formed: a sixth of the triangular solves of the whole inverse.
-std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h) {
+// combination is known 1e5 times worse than the axes suggest: no fix at all. `factor`: a
+// Cholesky factorisation of h when the caller has one (a tracker's last step factored the same
+// matrix); else it is formed here.
+std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h, const Eigen::LLT<NormalMat>* factor = nullptr) {
   const StateVec diag = h.diagonal();
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
+  // The inverse factor proves A regular when trace(A^-1) < 1 / kMinEigenvalue, because
+  // lambda_min >= 1 / trace(A^-1) >= lambda_min / dim; with h = L L^T, A = S h S (S = diag(h)^-1/2)
+  // and trace(A^-1) = sum_ij (L^-1)_ij^2 h_jj (Cholesky is exact under diagonal scaling, up to
+  // rounding). Most windows take that; the eigen-decomposition decides the rest.
+  constexpr double kMinEigenvalue = 1e-10;
+  Eigen::LLT<NormalMat> own;
+  if (!factor) factor = &own.compute(h);
+  if (factor->info() == Eigen::Success) {
+    const NormalMat l_inv = inverse_factor_columns(factor->matrixLLT(), h.cols());
+    double trace = 0.0;
+    for (Eigen::Index j = 0; j < h.cols(); ++j) trace += l_inv.col(j).squaredNorm() * diag[j];
+    if (std::isfinite(trace) && trace < 1.0 / kMinEigenvalue) return leading_inverse_block(l_inv);
+  }
   const StateVec s = diag.cwiseSqrt().cwiseInverse();
   const NormalMat normalised = s.asDiagonal() * h * s.asDiagonal();
-  // Singular when the smallest eigenvalue of the normalised matrix is below kMinEigenvalue. A
-  // Cholesky factor whose reciprocal condition estimate is above kClearlyRegular proves it is not
-  // (the unit diagonal puts the largest eigenvalue in [1, dim], and the 1-norm estimate is within
-  // a factor dim^1.5 of the smallest eigenvalue): most windows take that, at a tenth of the cost
-  // of the eigen-decomposition that decides the rest.
-  constexpr double kMinEigenvalue = 1e-10, kClearlyRegular = 1e-8;
-  using Columns = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, WindowEstimator::Prepared::kMaxDim, 3>;
-  Columns cols;  // the first three columns of the normalised matrix's inverse
-  const Eigen::LLT<NormalMat> llt(normalised);
-  if (llt.info() == Eigen::Success && llt.rcond() > kClearlyRegular) {
-    cols = llt.solve(Columns::Identity(h.rows(), 3));
-  } else {
-    const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
-    if (!(es.eigenvalues().minCoeff() > kMinEigenvalue)) return std::nullopt;
-    cols = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() * es.eigenvectors().topRows<3>().transpose();
-  }
+  const Eigen::SelfAdjointEigenSolver<NormalMat> es(normalised);
+  if (!(es.eigenvalues().minCoeff() > kMinEigenvalue)) return std::nullopt;
+  const Eigen::Matrix3d cols = es.eigenvectors().topRows<3>() * es.eigenvalues().cwiseInverse().asDiagonal() *
+                               es.eigenvectors().topRows<3>().transpose();
   const Eigen::Vector3d s3 = s.head<3>();
-  return Eigen::Matrix3d(s3.asDiagonal() * cols.topRows<3>() * s3.asDiagonal());
+  return Eigen::Matrix3d(s3.asDiagonal() * cols * s3.asDiagonal());
 }
 
 // From the readings' information at the minimum: the covariance of x, y, heading and the heading
 // information carried by the light. False (the result degenerate) when the information is singular.
-bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_readings, WindowEstimator::Result* res) {
+// factor_with_prior: a Cholesky factorisation of with_prior(p, h_readings), when at hand.
+bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_readings, WindowEstimator::Result* res,
+                        const Eigen::LLT<NormalMat>* factor_with_prior = nullptr) {
   const int dim = p.dim();
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
@@ -653,7 +695,7 @@ bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_r
       res->heading_information_from_light = std::max(0.0, h_light(2, 2) - w.squaredNorm());
     }
   }
-  const auto cov = pose_covariance(with_prior(p, h_readings));
+  const auto cov = pose_covariance(with_prior(p, h_readings), factor_with_prior);
   if (!cov) {
     res->status = WindowEstimator::Status::degenerate;
     res->message = "the readings do not determine the pose (singular information matrix)";
@@ -714,7 +756,7 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
     }
     return;
   }
-  p->prior_sqrt_info = llt.matrixL().solve(CovMat::Identity(rows, rows));
+  p->prior_sqrt_info = inverse_factor_columns(CovMat(llt.matrixLLT()), rows);
   if (p->has_prior) {
     p->prior_mean = problem.heading_prior_mean;
     p->prior_sigma = std::sqrt(cov(0, 0));
@@ -741,9 +783,13 @@ void build_prior(const WindowProblem& problem, WindowEstimator::Prepared* p) {
     const PriorMat compass = p->prior_sqrt_info.topLeftCorner(c, c).transpose() * p->prior_sqrt_info.topLeftCorner(c, c);
     p->prior_info.topLeftCorner(c, c) = compass;
     if (kc > 0) {
-      // With a heading prior its row comes first: the nuisance block of the compass covariance, inverted.
-      p->nuisance_prior_info.topLeftCorner(kc, kc) =
-          c > kc ? PriorMat(PriorMat(compass.inverse()).bottomRightCorner(kc, kc)).inverse() : compass;
+      // With a heading prior its row comes first. The inverse of the nuisance block of the compass
+      // covariance is the Schur complement of the heading in the compass information.
+      if (c > kc)
+        p->nuisance_prior_info.topLeftCorner(kc, kc) =
+            compass.bottomRightCorner(kc, kc) - compass.col(0).tail(kc) * compass.row(0).tail(kc) / compass(0, 0);
+      else
+        p->nuisance_prior_info.topLeftCorner(kc, kc) = compass;
     }
   }
   p->prior_info.bottomRightCorner(k, k).setIdentity();
@@ -1277,6 +1323,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   carry_nuisance(problem, prep, carried.nuisance, &x);
   if (!x.allFinite()) return false;
   TrackLinearisation at;
+  Eigen::LLT<NormalMat> llt;
   double last_step = std::numeric_limits<double>::infinity();
   bool converged = false;
   for (int k = 0; k < options_.track_max_linearisations && !converged; ++k) {
@@ -1284,7 +1331,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
     ++res->evaluations;
     // Cholesky: h is positive definite wherever the window determines the state; where it
     // fails, the full search decides.
-    const Eigen::LLT<NormalMat> llt(at.h);
+    llt.compute(at.h);
     if (llt.info() != Eigen::Success) return false;
     const StateVec delta = -llt.solve(at.b);
     const double step = std::sqrt(std::max(0.0, -delta.dot(at.b)));  // in standard deviations of the fit: h delta = -b
@@ -1293,9 +1340,9 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
       // The jump test is on the pose alone, against its marginal covariance: the nuisance states
       // of consecutive windows differ by their own sigma (one compass reading in, one out moves
       // the polynomial fits), and they are nearly linear, so Gauss-Newton takes that in stride.
-      const NormalMat pose_cov = llt.solve(NormalMat::Identity(dim, 3)).topRows(3);
+      const Eigen::Matrix3d pose_cov = leading_inverse_block(inverse_factor_columns(llt.matrixLLT(), 3));
       const Eigen::Vector3d d = delta.head<3>();
-      const double pose_step2 = d.dot(Eigen::Matrix3d(pose_cov).ldlt().solve(d));
+      const double pose_step2 = d.dot(pose_cov.ldlt().solve(d));
       if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;
     }
     // The step is applied: what it leaves is far below the fit's precision, and the chi-square
@@ -1320,7 +1367,8 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   res->chi2 = at.chi2;
   res->cost = at.cost;
   res->nuisance = nuisance_at(problem, prep, x);
-  if (!report_information(prep, at.information, res)) return false;  // the search reports it
+  // The last step factored the information with the prior, unless a row was beyond the Huber threshold.
+  if (!report_information(prep, at.information, res, at.robust_rows ? nullptr : &llt)) return false;  // the search reports it
   res->status = Status::ok;
   res->tracked = true;
   return true;
