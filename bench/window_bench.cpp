@@ -116,9 +116,11 @@ void BM_WindowTrackSliding(benchmark::State& state) {
   std::size_t i = 1;
   int tracked = 0, updates = 0;
   long linearisations = 0;
+  double chi2_per_dof = 0.0;
   for (auto _ : state) {
     const auto r = est.update(ws[i]->p, carried[i]);
     tracked += r.tracked ? 1 : 0;
+    chi2_per_dof += r.chi2 / std::max(1, r.degrees_of_freedom);
     linearisations += r.evaluations;
     ++updates;
     benchmark::DoNotOptimize(r);
@@ -126,6 +128,7 @@ void BM_WindowTrackSliding(benchmark::State& state) {
   }
   state.counters["readings"] = static_cast<double>(ws[1]->p.observations.size());
   state.counters["tracked"] = static_cast<double>(tracked) / std::max(1, updates);
+  state.counters["chi2_per_dof"] = chi2_per_dof / std::max(1, updates);
   // Evaluations of the window's normal equations per update (the tracked path: one per step).
   state.counters["linearisations"] = static_cast<double>(linearisations) / std::max(1, updates);
 }
