@@ -408,9 +408,11 @@ struct PoseFunctor : Eigen::DenseFunctor<double> {
 
 // Robust cost (sum of 2 rho over the rows, plus the prior's squares) at a full state; with
 // `within`, plus what merged rows leave of their readings (Prepared::within_chi2): with an
-// infinite huber, the readings' chi-square.
-double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber, bool within = false) {
-  const StateTrig st(x, p);
+// infinite huber, the readings' chi-square. pose_only: x's nuisance states are zero, and the
+// instants' motion is taken as it is (the same cost, without applying them).
+double robust_cost(const WindowEstimator::Prepared& p, const StateVec& x, double huber, bool within = false,
+                   bool pose_only = false) {
+  const StateTrig st(x, p, !pose_only);
   double c = 0.0;
   for (const auto& r : p.rows) {
     double out, s;
@@ -1397,7 +1399,7 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     starts = default_starts(problem, prep);
     std::vector<std::pair<double, RelativeState>> scored;
     for (const auto& st : starts)
-      scored.push_back({robust_cost(prep, state_vector(st, dim), std::numeric_limits<double>::infinity()), st});
+      scored.push_back({robust_cost(prep, state_vector(st, dim), std::numeric_limits<double>::infinity(), false, true), st});
     const std::size_t keep = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(options_.refined_starts));
     std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(keep), scored.end(),
                       [](const auto& a, const auto& b) { return a.first < b.first; });
