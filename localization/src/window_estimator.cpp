@@ -758,7 +758,7 @@ void build_compass_prior(const WindowProblem& problem, WindowEstimator::Prepared
     }
     return;
   }
-  p->prior_sqrt_info = inverse_factor_columns(CovMat(llt.matrixLLT()), rows);
+  p->prior_sqrt_info = inverse_factor_columns(llt.matrixLLT(), rows);
   if (p->has_prior) {
     p->prior_mean = problem.heading_prior_mean;
     p->prior_sigma = std::sqrt(cov(0, 0));
@@ -1399,7 +1399,9 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     starts = default_starts(problem, prep);
     std::vector<std::pair<double, RelativeState>> scored;
     for (const auto& st : starts)
-      scored.push_back({robust_cost(prep, state_vector(st, dim), std::numeric_limits<double>::infinity(), false, true), st});
+      scored.push_back({robust_cost(prep, state_vector(st, dim), std::numeric_limits<double>::infinity(),
+                                    /*within=*/false, /*pose_only=*/true),
+                        st});
     const std::size_t keep = std::min<std::size_t>(scored.size(), static_cast<std::size_t>(options_.refined_starts));
     std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(keep), scored.end(),
                       [](const auto& a, const auto& b) { return a.first < b.first; });
