@@ -204,8 +204,10 @@ Pose2 LocalTrajectory::integrated_pose(double t, std::size_t i) const {
     local = Eigen::Vector2d(len * f, 0.5 * len * dpsi * f * (1.0 - f));  // second-order series
   } else {
     const double g = len / (2.0 * seg.half_sin);
-    const double u = dpsi * (f - 0.5);
-    local = Eigen::Vector2d(g * (std::sin(u) + seg.half_sin), g * (seg.half_cos - std::cos(u)));
+    const double u = dpsi * (f - 0.5);  // at most half a segment's heading change: small
+    double sin_u, cos_u;
+    small_angle_sin_cos(u, &sin_u, &cos_u);
+    local = Eigen::Vector2d(g * (sin_u + seg.half_sin), g * (seg.half_cos - cos_u));
   }
   p.position = positions_[i] + seg.chord_rotation * local;
   return p;

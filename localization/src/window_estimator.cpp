@@ -178,14 +178,10 @@ Eigen::Matrix2d rot(double a) {
 
 Eigen::Vector2d perp(const Eigen::Vector2d& v) { return {-v.y(), v.x()}; }  // J v: a quarter turn
 
-// Rotation by a small angle (the nuisance states turn headings by well under a degree): Taylor
-// series to the 7th order, exact to 3e-13 below 0.1 rad and 3x cheaper than sincos; beyond that,
-// sincos.
+// Rotation by a small angle (the nuisance states turn headings by well under a degree).
 Eigen::Matrix2d small_rot(double a) {
-  if (!(std::abs(a) < 0.1)) return rot(a);
-  const double a2 = a * a;
-  const double c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0));
-  const double s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
+  double s, c;
+  small_angle_sin_cos(a, &s, &c);
   return (Eigen::Matrix2d() << c, -s, s, c).finished();
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 namespace v2vlp {
 namespace {
@@ -17,6 +18,26 @@ TEST(Angles, HeadingNorthEastSouthWestMapToTheirYaws) {
   EXPECT_NEAR(heading_deg_to_yaw(270.0), kPi, kAngleTol);      // west, wrapped to +pi
   EXPECT_NEAR(heading_deg_to_yaw(360.0), kPi / 2, kAngleTol);
   EXPECT_NEAR(heading_deg_to_yaw(-90.0), kPi, kAngleTol);
+}
+
+// The series stop at a^7 (sine) and a^6 (cosine): below 0.1 rad the first omitted term is at most
+// 0.1^8 / 8! = 2.5e-13, plus a few ulp of rounding.
+constexpr double kSmallAngleTol = 3e-13;
+
+TEST(Angles, SmallAngleSinCosAgreesWithSinAndCosOnBothSidesOfItsSeriesLimit) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-0.12, 0.12);
+  std::vector<double> angles{0.0, -0.0, 1e-300, 1e-9, -1e-9, 0.0999999999, -0.0999999999, 0.1, -0.1, 2.5, -kPi};
+  for (int i = 0; i < 10000; ++i) angles.push_back(u(rng));
+  for (const double a : angles) {
+    double s, c;
+    small_angle_sin_cos(a, &s, &c);
+    EXPECT_NEAR(s, std::sin(a), kSmallAngleTol) << a;
+    EXPECT_NEAR(c, std::cos(a), kSmallAngleTol) << a;
+  }
+  double s, c;
+  small_angle_sin_cos(std::nan(""), &s, &c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c)) << "a NaN angle stays NaN";
 }
 
 TEST(Angles, YawToHeadingIsTheInverseOverRandomHeadings) {

@@ -38,4 +38,18 @@ inline double yaw_to_heading_deg(double yaw) { return wrap_360(90.0 - rad_to_deg
 // Signed shortest rotation from a to b, in (-pi, pi]: wraps across 359 deg -> 1 deg correctly.
 inline double angle_diff(double from, double to) { return wrap_pi(to - from); }
 
+// sin and cos of an angle that is usually small (a correction of a heading, its change over a
+// few milliseconds): below 0.1 rad their Taylor series to the 7th and 6th order, within 3e-13 of
+// the true values and three times cheaper than sin and cos; beyond, std::sin and std::cos.
+inline void small_angle_sin_cos(double a, double* s, double* c) {
+  if (!(std::abs(a) < 0.1)) {
+    *s = std::sin(a);
+    *c = std::cos(a);
+    return;
+  }
+  const double a2 = a * a;
+  *c = 1.0 - a2 / 2.0 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0));
+  *s = a * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0)));
+}
+
 }  // namespace v2vlp
