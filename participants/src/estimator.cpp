@@ -277,13 +277,25 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
   Link& link = links_[std::make_tuple(s2.detector_id, s2.tx_station_id, s2.led_id)];
   auto& history = link.history;
   while (!history.empty() && history.front().sample.time_s < s2.time_s - options_.max_pair_dt_s) history.pop_front();
+  const std::uint64_t first_kept = history.empty() ? link.next_sequence : history.front().sequence;
+  link.led_yaws.expire_before(first_kept);
+  link.pd_yaws.expire_before(first_kept);
 
   // The new sample as it will be kept: both passes over the history compare against it.
-  const PastSample now{s2, link_vector(s2), led_yaw(s2), pd_yaw(s2)};
+  PastSample now{s2, link_vector(s2), led_yaw(s2), pd_yaw(s2)};
+  now.sequence = link.next_sequence++;
+  now.led_unwrapped = history.empty() ? now.led_yaw : history.back().led_unwrapped + angle_diff(history.back().led_yaw, now.led_yaw);
+  now.pd_unwrapped = history.empty() ? now.pd_yaw : history.back().pd_unwrapped + angle_diff(history.back().pd_yaw, now.pd_yaw);
+  // |angle_diff(past, now)| is at most the unwrapped difference, so below the threshold (less a
+  // margin for the unwrapped sums' rounding, ~1e-16 rad a sample) no past sample can pair.
+  constexpr double kUnwrapRoundingRad = 1e-9;
+  const bool may_have_rotated = std::max(link.led_yaws.farthest_from(now.led_unwrapped),
+                                         link.pd_yaws.farthest_from(now.pd_unwrapped)) >=
+                                options_.min_rotation_rad - kUnwrapRoundingRad;
   const PastSample* best = nullptr;
   double best_rotation = 0.0;
   bool any_moved = false;
-  if (s2.tx_segment != 0 && s2.rx_segment != 0) {
+  if (may_have_rotated && s2.tx_segment != 0 && s2.rx_segment != 0) {
     for (const auto& past : history) {
       const MatchedSample& s1 = past.sample;
       if (s1.tx_segment != s2.tx_segment || s1.rx_segment != s2.rx_segment) continue;
@@ -337,7 +349,26 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
     }
   }
   history.push_back(now);
+  link.led_yaws.push(now.sequence, now.led_unwrapped);
+  link.pd_yaws.push(now.sequence, now.pd_unwrapped);
   return out;
+}
+
+void TwoSampleEstimator::SlidingRange::push(std::uint64_t sequence, double value) {
+  while (!max_.empty() && max_.back().second <= value) max_.pop_back();
+  max_.emplace_back(sequence, value);
+  while (!min_.empty() && min_.back().second >= value) min_.pop_back();
+  min_.emplace_back(sequence, value);
+}
+
+void TwoSampleEstimator::SlidingRange::expire_before(std::uint64_t first_kept) {
+  while (!max_.empty() && max_.front().first < first_kept) max_.pop_front();
+  while (!min_.empty() && min_.front().first < first_kept) min_.pop_front();
+}
+
+double TwoSampleEstimator::SlidingRange::farthest_from(double v) const {
+  if (max_.empty()) return 0.0;
+  return std::max(max_.front().second - v, v - min_.front().second);
 }
 
 }  // namespace v2vlp::participants

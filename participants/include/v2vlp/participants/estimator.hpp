@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "v2vlp/localization/two_sample.hpp"
@@ -139,10 +140,30 @@ class TwoSampleEstimator final : public PoseEstimator {
     MatchedSample sample;
     Eigen::Vector2d link_vector;  // LED -> photodiode, world axes (odometry origins)
     double led_yaw, pd_yaw;       // world yaws of the LED's and the photodiode's boresights
+    // The same yaws unwrapped from sample to sample along the link's history, and the sample's
+    // place in it: what the sliding ranges below are kept in.
+    double led_unwrapped = 0.0, pd_unwrapped = 0.0;
+    std::uint64_t sequence = 0;
+  };
+  // The extremes of a sliding window of values (monotone queues of (sequence, value)).
+  class SlidingRange {
+   public:
+    void push(std::uint64_t sequence, double value);
+    void expire_before(std::uint64_t first_kept);  // drops every value pushed before first_kept
+    // The largest |value - v| over the values kept; 0 when none is.
+    double farthest_from(double v) const;
+
+   private:
+    std::deque<std::pair<std::uint64_t, double>> max_, min_;  // decreasing / increasing values
   };
   struct Link {
     std::deque<PastSample> history;
     double last_range_change_s = -1e300;
+    // The history's unwrapped yaws: when the new sample's are within min_rotation_rad of all of
+    // them, no past sample pairs by rotation and the history is not scanned for one (on a straight
+    // road, nearly every sample).
+    SlidingRange led_yaws, pd_yaws;
+    std::uint64_t next_sequence = 0;
   };
   // A range-change pose from the best partner in the link's history (the farthest moved), if any;
   // `paired`: a partner was found, and the outcome counted in stats_.
