@@ -466,13 +466,17 @@ void linearise(const WindowEstimator::Prepared& p, const StateVec& x, double hub
 // queue leaves a long curved valley (lateral offset against relative heading, bent by the
 // heading polynomials' states): undamped Gauss-Newton steps overshoot along it, and halving
 // them stalls short of the minimum. A trial is linearised as it is evaluated: most are taken,
-// and their normal equations are the next iteration's.
+// and their normal equations are the next iteration's. The damping follows Nielsen's rule (the
+// gain ratio of the step taken sets the next damping; rejections grow it 2, 4, 8... times):
+// dividing it by ten after every step taken made each step along the valley cost a rejected
+// trial and a taken one.
 constexpr double kRefineConvergedSigmas = 1e-3;
 
 StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, double huber, int* evaluations) {
   constexpr int kMaxIterations = 30;
   constexpr double kMinDamping = 1e-9, kMaxDamping = 1e9;
   double damping = 1e-6;  // relative to the diagonal of the normal equations
+  double growth = 2.0;    // of the damping at the next rejection
   Linearisation at, trial_at;
   linearise(p, x, huber, &at);
   ++*evaluations;
@@ -492,22 +496,37 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
         converged = true;
         break;
       }
+      // The step in the fit's own standard deviations (its information metric).
+      const double h_step = delta.dot(at.h * delta);
+      const double step_sd = std::sqrt(std::max(0.0, h_step));
       const StateVec trial = x + delta;
       linearise(p, trial, huber, &trial_at);
       ++*evaluations;
       if (trial_at.cost < at.cost) {
-        // Nothing left to gain, or a step below kRefineConvergedSigmas of the fit's own standard
-        // deviation (its information metric): Gauss-Newton contracts by 0.02-0.07 per step here,
-        // so what such a step leaves is ~1e-4 sd (track() stops at 1e-2).
-        const double step_sd = std::sqrt(std::max(0.0, delta.dot(at.h * delta)));
+        // Nothing left to gain, or a step below kRefineConvergedSigmas: Gauss-Newton contracts
+        // by 0.02-0.07 per step here, so what such a step leaves is ~1e-4 sd (track() stops at
+        // 1e-2).
         converged = at.cost - trial_at.cost <= 1e-12 * at.cost || step_sd <= kRefineConvergedSigmas;
+        // The cost is the residuals' squared sum: the linear model predicts a decrease of
+        // -(2 b.delta + delta' h delta).
+        const double predicted = -(2.0 * at.b.dot(delta) + h_step);
+        const double rho = predicted > 0.0 ? (at.cost - trial_at.cost) / predicted : 0.0;
+        const double shrink = 1.0 - std::pow(2.0 * rho - 1.0, 3);
+        damping = std::max(kMinDamping, damping * std::max(1.0 / 3.0, shrink));
+        growth = 2.0;
         x = trial;
         std::swap(at, trial_at);
-        damping = std::max(kMinDamping, damping / 10.0);
         stepped = true;
         break;
       }
-      damping *= 10.0;
+      // A step this short that still raises the cost: the minimum is within it, at the
+      // resolution the fit is taken to (a reading at its field of view's edge makes a kink).
+      if (step_sd <= kRefineConvergedSigmas) {
+        converged = true;
+        break;
+      }
+      damping *= growth;
+      growth *= 2.0;
     }
     if (converged || !stepped) break;
   }
