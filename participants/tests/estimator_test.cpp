@@ -138,6 +138,43 @@ TEST(TwoSampleEstimator, MatchesTheTruthOverRandomGeometriesAndTurns) {
   EXPECT_GT(checked, 150 * 20);
 }
 
+// The scene turned as a whole changes nothing a vehicle measures but its compass yaws. Turned
+// by 90 deg, A faces west and its photodiode's yaw crosses +-pi in every turn: the pairing's
+// shortcut (no scan for a partner while the history's unwrapped yaws stay within min_rotation_rad
+// of the new sample's) must find the same partners there as on the north-facing original. Same
+// poses, to the forward-model tolerance, in the same number.
+TEST(TwoSampleEstimator, PairsTheSameSamplesWhenTheSceneIsTurnedAcrossTheYawWrap) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> gap(3.0, 15.0), lateral(-0.25, 0.25), heading(-10.0, 10.0),
+      rate(6.0, 20.0), sign(-1.0, 1.0);
+  int compared = 0;
+  for (int draw = 0; draw < 40; ++draw) {
+    test::Scenario s = test::facing_pair();
+    const double g = gap(rng);
+    s.vehicles[1].pivot_world = {lateral(rng) * g, g};
+    s.vehicles[0].yaw0 = heading_deg_to_yaw(wrap_360(heading(rng)));
+    s.vehicles[1].yaw0 = heading_deg_to_yaw(180.0 + heading(rng));
+    s.vehicles[0].turns = {{0.3, 1.0, deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0)}};
+    s.vehicles[1].turns = {{1.5, 2.2, deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0)}};
+    s.duration_s = 2.6;
+    test::Scenario turned = s;
+    const Eigen::Matrix2d quarter = Pose2{Eigen::Vector2d::Zero(), kPi / 2.0}.rotation();
+    for (auto& v : turned.vehicles) {
+      v.pivot_world = quarter * v.pivot_world;
+      v.yaw0 = wrap_pi(v.yaw0 + kPi / 2.0);
+    }
+    const RunResult a = run(s), b = run(turned);
+    ASSERT_EQ(a.poses.size(), b.poses.size()) << "draw " << draw;
+    for (std::size_t i = 0; i < a.poses.size(); ++i) {
+      EXPECT_EQ(a.poses[i].method, b.poses[i].method) << "draw " << draw << " pose " << i;
+      EXPECT_NEAR((a.poses[i].position_body - b.poses[i].position_body).norm(), 0.0, kPoseTolerance)
+          << "draw " << draw << " pose " << i;
+    }
+    compared += static_cast<int>(a.poses.size());
+  }
+  EXPECT_GT(compared, 40 * 20);
+}
+
 TEST(TwoSampleEstimator, MakesNoPairWhenTheRotationMovesTheSensors) {
   test::Scenario s = test::facing_pair();
   s.vehicles[0].pivot_body = Eigen::Vector2d::Zero();  // turns about its centre: the front swings
