@@ -105,24 +105,30 @@ TEST(TwoSampleEstimator, LocalizesBothVehiclesOfTheRotationExperimentFromTheForw
   EXPECT_LT(ambiguous, static_cast<int>(r.poses.size()) / 4);
 }
 
-TEST(TwoSampleEstimator, MatchesTheTruthOverRandomGeometriesAndTurns) {
-  std::mt19937_64 rng(2024);
+// The facing pair at a random gap (3-15 m) and lateral offset, A around north (the compass wrap),
+// B around south, each turning once for 0.7 s at 6..20 deg/s either way: 4.2..14 deg, above
+// min_rotation_rad, and the neighbour stays in the 60 deg FoV.
+test::Scenario random_turning_pair(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> gap(3.0, 15.0), lateral(-0.25, 0.25), heading(-10.0, 10.0),
       rate(6.0, 20.0), sign(-1.0, 1.0);
+  test::Scenario s = test::facing_pair();
+  const double g = gap(rng);
+  s.vehicles[1].pivot_world = {lateral(rng) * g, g};
+  s.vehicles[0].yaw0 = heading_deg_to_yaw(wrap_360(heading(rng)));
+  s.vehicles[1].yaw0 = heading_deg_to_yaw(180.0 + heading(rng));
+  const double ra = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
+  const double rb = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
+  s.vehicles[0].turns = {{0.3, 1.0, ra}};
+  s.vehicles[1].turns = {{1.5, 2.2, rb}};
+  s.duration_s = 2.6;
+  return s;
+}
+
+TEST(TwoSampleEstimator, MatchesTheTruthOverRandomGeometriesAndTurns) {
+  std::mt19937_64 rng(2024);
   int checked = 0;
   for (int draw = 0; draw < 150; ++draw) {
-    test::Scenario s = test::facing_pair();
-    const double g = gap(rng);
-    s.vehicles[1].pivot_world = {lateral(rng) * g, g};
-    // Around north for A (the wrap), around south for B.
-    s.vehicles[0].yaw0 = heading_deg_to_yaw(wrap_360(heading(rng)));
-    s.vehicles[1].yaw0 = heading_deg_to_yaw(180.0 + heading(rng));
-    const double ra = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
-    const double rb = deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0);
-    // 0.7 s at 6..20 deg/s: 4.2..14 deg, above min_rotation_rad, and the neighbour stays in the 60 deg FoV.
-    s.vehicles[0].turns = {{0.3, 1.0, ra}};
-    s.vehicles[1].turns = {{1.5, 2.2, rb}};
-    s.duration_s = 2.6;
+    const test::Scenario s = random_turning_pair(rng);
     const RunResult r = run(s);
     int ok = 0;
     for (const auto& p : r.poses) {
@@ -145,18 +151,9 @@ TEST(TwoSampleEstimator, MatchesTheTruthOverRandomGeometriesAndTurns) {
 // poses, to the forward-model tolerance, in the same number.
 TEST(TwoSampleEstimator, PairsTheSameSamplesWhenTheSceneIsTurnedAcrossTheYawWrap) {
   std::mt19937_64 rng(2026);
-  std::uniform_real_distribution<double> gap(3.0, 15.0), lateral(-0.25, 0.25), heading(-10.0, 10.0),
-      rate(6.0, 20.0), sign(-1.0, 1.0);
   int compared = 0;
   for (int draw = 0; draw < 40; ++draw) {
-    test::Scenario s = test::facing_pair();
-    const double g = gap(rng);
-    s.vehicles[1].pivot_world = {lateral(rng) * g, g};
-    s.vehicles[0].yaw0 = heading_deg_to_yaw(wrap_360(heading(rng)));
-    s.vehicles[1].yaw0 = heading_deg_to_yaw(180.0 + heading(rng));
-    s.vehicles[0].turns = {{0.3, 1.0, deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0)}};
-    s.vehicles[1].turns = {{1.5, 2.2, deg_to_rad(rate(rng)) * (sign(rng) < 0 ? -1.0 : 1.0)}};
-    s.duration_s = 2.6;
+    const test::Scenario s = random_turning_pair(rng);
     test::Scenario turned = s;
     const Eigen::Matrix2d quarter = Pose2{Eigen::Vector2d::Zero(), kPi / 2.0}.rotation();
     for (auto& v : turned.vehicles) {
