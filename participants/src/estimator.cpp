@@ -287,11 +287,12 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
   now.led_unwrapped = history.empty() ? now.led_yaw : history.back().led_unwrapped + angle_diff(history.back().led_yaw, now.led_yaw);
   now.pd_unwrapped = history.empty() ? now.pd_yaw : history.back().pd_unwrapped + angle_diff(history.back().pd_yaw, now.pd_yaw);
   // |angle_diff(past, now)| is at most the unwrapped difference, so below the threshold (less a
-  // margin for the unwrapped sums' rounding, ~1e-16 rad a sample) no past sample can pair.
+  // margin for the unwrapped sums' rounding, ~1e-16 rad a sample) no past sample can pair. A
+  // non-finite yaw (the caller's matcher refuses them) makes the bound NaN: the history is scanned.
   constexpr double kUnwrapRoundingRad = 1e-9;
-  const bool may_have_rotated = std::max(link.led_yaws.farthest_from(now.led_unwrapped),
-                                         link.pd_yaws.farthest_from(now.pd_unwrapped)) >=
-                                options_.min_rotation_rad - kUnwrapRoundingRad;
+  const double turned_at_most = std::max(link.led_yaws.farthest_from(now.led_unwrapped),
+                                         link.pd_yaws.farthest_from(now.pd_unwrapped));
+  const bool may_have_rotated = !(turned_at_most < options_.min_rotation_rad - kUnwrapRoundingRad);
   const PastSample* best = nullptr;
   double best_rotation = 0.0;
   bool any_moved = false;
