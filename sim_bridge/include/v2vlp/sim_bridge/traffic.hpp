@@ -81,7 +81,10 @@ struct LibsumoOptions {
 std::unique_ptr<TrafficSimulation> make_libsumo_simulation(const LibsumoOptions& options);
 
 struct LibtraciOptions {
-  std::string host = "localhost";
+  // The loopback address rather than "localhost": a minimal system (a build chroot, a bare
+  // container) may have no /etc/hosts to resolve the name, and libtraci then retries an "invalid
+  // network address" until it gives up.
+  std::string host = "127.0.0.1";
   int port = 8813;
   int order = 1;           // --traci-order: this client's place among the server's clients
   int connect_retries = 60;  // one per second, while the server starts
