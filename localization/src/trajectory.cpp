@@ -11,7 +11,10 @@
 namespace v2vlp {
 namespace {
 // sin and cos of a / 2: by their series for |a| < 0.2 rad (the first terms left out are below
-// 3e-17), else by sincos. A segment between beacons 10-50 ms apart turns by milliradians.
+// 3e-17), else by sincos. A segment between beacons 10-50 ms apart turns by milliradians. Two
+// terms longer than small_angle_sin_cos (3e-13): the heading is carried from segment to segment
+// by these, a hundred of them per trajectory, where an estimator's per-instant queries and
+// rotations take the shorter series (the longer one there costs 1 % of a tracked window update).
 void half_angle(double a, double* s, double* c) {
   const double h = 0.5 * a;
   if (!(std::abs(h) < 0.1)) {
