@@ -31,6 +31,8 @@ const WindowPoseEstimatorOptions& validated(const WindowPoseEstimatorOptions& o)
   positive(o.max_heading_residual_factor, "max_heading_residual_factor");
   positive(o.heading_bias_prior_sigma_rad, "heading_bias_prior_sigma_rad");
   positive(o.max_chi2_per_dof, "max_chi2_per_dof");
+  if (!(o.bias_learning_max_chi2_sigmas > 0.0))  // infinite: every window is learnt from
+    throw std::invalid_argument("WindowPoseEstimatorOptions.bias_learning_max_chi2_sigmas must be > 0");
   positive(o.max_position_sigma_m, "max_position_sigma_m");
   if (!(std::isfinite(o.warm_start_max_age_s) && o.warm_start_max_age_s >= 0.0))
     throw std::invalid_argument("WindowPoseEstimatorOptions.warm_start_max_age_s must be finite and >= 0");
@@ -50,6 +52,12 @@ Eigen::Matrix2d rot(double a) {
 
 bool fits_well(const WindowEstimator::Result& r, double max_chi2_per_dof) {
   return r.degrees_of_freedom <= 0 || r.chi2 <= max_chi2_per_dof * r.degrees_of_freedom;
+}
+
+// The chi-square within max_sigmas standard deviations of its expectation (chi2 ~ dof +- sqrt(2 dof)).
+bool explains_readings(const WindowEstimator::Result& r, double max_sigmas) {
+  const double dof = r.degrees_of_freedom;
+  return dof > 0.0 && r.chi2 <= dof + max_sigmas * std::sqrt(2.0 * dof);
 }
 
 bool usable(const WindowEstimator::Result& r) {
@@ -326,7 +334,7 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
                                compass_white_variance)});
   if (published) {
     n.previous = Previous{t_ref, r.state, r.alternatives, r.nuisance};
-    if (r.status == WindowEstimator::Status::ok)
+    if (r.status == WindowEstimator::Status::ok && explains_readings(r, options_.bias_learning_max_chi2_sigmas))
       n.bias.update(t_ref, compass, r.heading_prior_sigma, r.state.heading, r.heading_information_from_light,
                     compass_white_variance);
   } else if (r.status == WindowEstimator::Status::ok && fits_well(r, options_.max_chi2_per_dof)) {

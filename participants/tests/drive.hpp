@@ -54,7 +54,7 @@ struct DriveNoise {
   double beacon_period_s = 0.05;
   const OdometryNoise* odometry = nullptr;
   double declared_disp_std_m = 0.0;  // what the beacons declare as displacement_std_m
-  std::function<double(double t, double rss)> distort;  // applied to every reading
+  std::function<double(double t, std::uint32_t led_id, double rss)> distort;  // applied to every reading
 };
 
 // One beacon or one photodiode sample, at its time.
@@ -97,7 +97,7 @@ inline std::vector<DriveEvent> drive_events(const Vehicle& ego, const std::vecto
     s.window_s = duration_s;
     for (const auto& o : s.observations(noise.receiver, rng)) {
       if (o.time_s > n.visible_until_s || !(o.rss_w > 0.0)) continue;
-      const double rss = noise.distort ? noise.distort(o.time_s, o.rss_w) : o.rss_w;
+      const double rss = noise.distort ? noise.distort(o.time_s, o.led_id, o.rss_w) : o.rss_w;
       events.push_back(
           {o.time_s, false, {}, {ego.config.station_id, o.detector_id, n.config.station_id, o.led_id, o.time_s, rss}});
     }
@@ -155,7 +155,7 @@ inline Stream run(const Vehicle& ego, const std::vector<Vehicle>& neighbours, do
                   PoseEstimator& estimator, Rng* rng = nullptr, const ShotThermalParams* noise = nullptr,
                   double compass_white = 0.0, double compass_bias_sigma = 0.0, double beacon_period_s = 0.05,
                   const OdometryNoise* odometry = nullptr, double declared_disp_std_m = 0.0,
-                  const std::function<double(double t, double rss)>& distort = {}) {
+                  const std::function<double(double t, std::uint32_t led_id, double rss)>& distort = {}) {
   DriveNoise n;
   n.receiver = noise;
   n.compass_white = compass_white;

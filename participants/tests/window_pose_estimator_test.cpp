@@ -200,7 +200,7 @@ TEST(WindowPoseEstimator, AQueueKeepsItsTrueRangeAfterAGlitchDespiteTheNearerMir
   const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
   constexpr double kStop = 4.0, kGlitchFrom = 6.0, kGlitchTo = 6.3, kEnd = 10.05;
   constexpr int kQueues = 12;
-  const auto glitch = [&](double t, double rss) { return t >= kGlitchFrom && t < kGlitchTo ? 1.3 * rss : rss; };
+  const auto glitch = [&](double t, std::uint32_t, double rss) { return t >= kGlitchFrom && t < kGlitchTo ? 1.3 * rss : rss; };
   int wrong = 0, after = 0, glitch_rejected = 0;
   Rng rng(31);
   for (int q = 0; q < kQueues; ++q) {
@@ -230,6 +230,59 @@ TEST(WindowPoseEstimator, AQueueKeepsItsTrueRangeAfterAGlitchDespiteTheNearerMir
   ASSERT_GT(glitch_rejected, kQueues * 5) << "the glitch should break the warm start";
   ASSERT_GT(after, kQueues * 20);
   EXPECT_EQ(wrong, 0);
+}
+
+// The relative compass bias is learnt from turns, but not from a window the model does not
+// explain: there the light's heading is off by more than its information says, and a learner fed
+// with it keeps the error at a confidence it does not have (WindowPoseEstimatorOptions::
+// bias_learning_max_chi2_sigmas). Both cars turn at 0.2 rad/s, 10 m apart, with 0.5 deg of white
+// compass noise and no bias; for 2 s one tail light's readings are 5 % high (a reflection off a
+// wet road), and the windows that hold its edges fit several sigmas worse than their noise (the
+// 1 s windows wholly inside it absorb most of it in their pose). The learner's updates are
+// seen from on_fit, which runs before each fit's own: the bias that the next fit reports was left
+// by this one.
+TEST(WindowPoseEstimator, LearnsTheCompassBiasOnlyFromWindowsThatExplainTheirReadings) {
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  constexpr double kGlitchFrom = 3.0, kGlitchTo = 5.0, kEnd = 12.05, kFactor = 1.05, kGate = 2.0;
+  constexpr std::uint32_t kReflectedLed = 1;
+  const auto reflection = [&](double t, std::uint32_t led, double rss) {
+    return t >= kGlitchFrom && t < kGlitchTo && led == kReflectedLed ? kFactor * rss : rss;
+  };
+  Vehicle ego, leader;
+  ego.config = v2vlp::testing::car_with_front_receiver(1, false);
+  leader.config = v2vlp::testing::car_with_tail_lights(2);
+  ego.motion = Motion{{0, 0}, 0.0, 10.0, 0.2};
+  leader.motion = Motion{ego.motion.at(1.0).position, ego.motion.at(1.0).yaw, 10.0, 0.2};  // 1 s ahead on the bend
+  struct Fit {
+    double chi2_sigmas, bias_before;
+  };
+  // Learnt from: the fits after which the bias changed, by their chi-square's distance from its
+  // expectation in standard deviations.
+  std::map<bool, std::vector<double>> learnt_from;
+  for (const bool gated : {true, false}) {
+    Rng rng(12);
+    std::vector<Fit> fits;
+    WindowPoseEstimatorOptions o;
+    o.snapshot = false;
+    o.bias_learning_max_chi2_sigmas = gated ? kGate : std::numeric_limits<double>::infinity();
+    const WindowPoseEstimator* self = nullptr;
+    o.on_fit = [&](const WindowFitReport& f) {
+      const double dof = f.result.degrees_of_freedom;
+      fits.push_back({(f.result.chi2 - dof) / std::sqrt(2.0 * dof), self->heading_bias_rad(2).value_or(0.0)});
+    };
+    WindowPoseEstimator est(ego.config, o);
+    self = &est;
+    run(ego, {leader}, kEnd, est, &rng, &noise, deg_to_rad(0.5), 0.0, 0.05, nullptr, 0.0, reflection);
+    for (std::size_t i = 0; i + 1 < fits.size(); ++i)
+      if (fits[i + 1].bias_before != fits[i].bias_before) learnt_from[gated].push_back(fits[i].chi2_sigmas);
+    std::printf("%s: learnt from %zu of %zu windows, final bias %.3f deg (truth 0)\n", gated ? "gated" : "ungated",
+                learnt_from[gated].size(), fits.size(), rad_to_deg(fits.back().bias_before));
+  }
+  // The turn teaches the bias about once per window length (11 s here).
+  ASSERT_GE(learnt_from[true].size(), 5u);
+  for (const double z : learnt_from[true]) EXPECT_LE(z, kGate);
+  // Without the rule the learner takes some of the reflection's windows: the scene tests the rule.
+  EXPECT_TRUE(std::any_of(learnt_from[false].begin(), learnt_from[false].end(), [](double z) { return z > kGate; }));
 }
 
 TEST(WindowPoseEstimator, TwoTailLightsSeenByAMultiFaceReceiverGiveSnapshotPosesFromOneInstant) {
@@ -452,6 +505,12 @@ TEST(WindowPoseEstimator, InvalidOptionsThrowNamingTheField) {
   o = {};
   o.max_chi2_per_dof = std::numeric_limits<double>::infinity();
   expect_throw(o, "max_chi2_per_dof");
+  o = {};
+  o.bias_learning_max_chi2_sigmas = std::numeric_limits<double>::quiet_NaN();
+  expect_throw(o, "bias_learning_max_chi2_sigmas");
+  o = {};
+  o.bias_learning_max_chi2_sigmas = std::numeric_limits<double>::infinity();  // learns from every window
+  EXPECT_NO_THROW(WindowPoseEstimator(ego, o));
   o = {};
   o.receiver_noise.bandwidth_hz = -1.0;
   expect_throw(o, "bandwidth");

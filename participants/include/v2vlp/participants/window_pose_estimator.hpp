@@ -16,7 +16,8 @@
 //   - "window": all readings of the window; warm started from the previous estimate carried to
 //     the new reference time by the odometry, else (or when that fit is poor) the estimator's
 //     default fan of starts; heading prior from the compasses at the reference time corrected by
-//     a per-neighbour RelativeHeadingBias, which learns from each window.
+//     a per-neighbour RelativeHeadingBias, which learns from each window that explains its
+//     readings (bias_learning_max_chi2_sigmas).
 //   - "snapshot": the newest instant alone, when it holds >= min_snapshot_readings readings of the
 //     neighbour (a light cluster of seed 002, a multi-face receiver of seed 004).
 // A pose is published when the status is ok or ambiguous, the fit explains the readings
@@ -96,6 +97,16 @@ struct WindowPoseEstimatorOptions {
   // Spread of the relative compass bias before any light [rad]: two vehicles' constant biases of
   // 0.5 deg each, sqrt(2) x 0.5 deg.
   double heading_bias_prior_sigma_rad = 0.012341341494884351;  // sqrt(2) * 0.5 deg
+  // The bias is learned only from windows whose chi-square lies within this many standard
+  // deviations of its expectation (chi2 <= dof + k sqrt(2 dof)). A window the model does not
+  // explain (a turn the heading polynomial follows poorly, a passing reflection) measures the
+  // heading with an error its information does not know of. In the urban demo's traffic
+  // (replayed with the true biases known) the bias observations of windows within 2 sigmas had
+  // errors over their claimed sigma of RMS 0.96-1.15; of windows 3-5 sigmas out, 2.0; beyond 5,
+  // 3.8. Learnt from those, 7 % of the near poses came with a learned bias more than 1 deg off at
+  // a claimed 0.3-0.5 deg, off by 5 sigma laterally for seconds on end. With the right model
+  // ~3 % of windows exceed 2 sigmas (dof 40-175); in that traffic 25 % did.
+  double bias_learning_max_chi2_sigmas = 2.0;
   // The previous estimate of a neighbour warm-starts the next window when it is at most this old
   // (and inside the new window, so that the odometry can carry it to the new reference time).
   double warm_start_max_age_s = 0.5;
