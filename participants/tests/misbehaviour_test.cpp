@@ -233,8 +233,9 @@ TEST(MisbehaviourDetector, ALedPowerClaimedFourTimesTooHighIsFlaggedAndNoPoseOfI
 
 TEST(MisbehaviourDetector, AHeadingClaimedThirtyDegreesOffIsFlaggedAndNoPoseOfItIsPublishedAsOk) {
   // The estimators alone publish ok window poses built on the lie in every drive (2-4 in three of
-  // the four, 20 or more in the other): the detector is what withholds them. Most of the liar's windows fit worse than their noise (the 30 deg pull of the
-  // heading prior against the light), so the bias learner does not take the lie for a bias
+  // the four, 20 or more in the other): the detector is what withholds them. Most of the liar's
+  // windows fit worse than their noise (the 30 deg pull of the heading prior against the light),
+  // so the bias learner does not take the lie for a bias
   // (WindowPoseEstimatorOptions::bias_learning_max_chi2_sigmas) and those fits stay poor.
   expect_liar_flagged_and_never_published([](BeaconData& b) { b.heading_deg = wrap_360(b.heading_deg + 30.0); },
                                           [](const MisbehaviourStats& m) { return m.heading_disagreements; }, 3, 1);
