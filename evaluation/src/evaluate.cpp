@@ -67,9 +67,15 @@ SubsetStats subset_stats(const std::vector<const MatchedPose*>& poses) {
   s.crlb_m = median_or_null(crlb);
   s.error_over_crlb = median_or_null(ratio);
   if (!nees.empty()) {
+    constexpr double kChi2Two95 = 5.991464547107979;  // -2 ln 0.05: chi-square, 2 dof, 95 %
     double sum = 0.0;
-    for (double v : nees) sum += v;
+    std::size_t outside = 0;
+    for (double v : nees) {
+      sum += v;
+      if (v > kChi2Two95) ++outside;
+    }
     s.nees_mean = sum / static_cast<double>(nees.size());
+    s.nees_over_95_share = share(outside, nees.size());
   }
   return s;
 }

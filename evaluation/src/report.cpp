@@ -41,6 +41,7 @@ Json stats_json(const SubsetStats& s, bool with_counts) {
   j["crlb_m"] = number(s.crlb_m);
   j["error_over_crlb"] = number(s.error_over_crlb);
   j["nees_mean"] = number(s.nees_mean);
+  j["nees_over_95_share"] = number(s.nees_over_95_share);
   if (with_counts) j["outputs"] = s.outputs;
   j["link_instants"] = count(s.link_instants);
   j["covered_link_instants"] = count(s.covered_link_instants);
@@ -166,6 +167,8 @@ Json definitions_json(const Options& o) {
   d["error_over_crlb"] = "median of error / crlb_m";
   d["candidate_correct_share"] = "share of outputs with candidate_correct = 1";
   d["nees_mean"] = "mean of e^T C^-1 e over poses with a positive-definite covariance (2 when consistent)";
+  d["nees_over_95_share"] =
+      "share of those poses with e^T C^-1 e > 5.99 (outside the covariance's 95 % ellipse; 0.05 when consistent)";
   d["gnss_diff"] = kGnssDiffDefinition;
   d["fixed_lights"] = kFixedLightsDefinition;
   d["active_zone_fixed_lights"] = kFixedLightsZoneDefinition;
@@ -255,34 +258,35 @@ std::string report_json(const Report& report, const std::vector<TargetsCheck>* t
 std::string run_table_markdown(const RunResult& r) {
   std::ostringstream md;
   md << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | ambiguous | CRLB [m] | error/CRLB | "
-        "candidate correct | zone count | zone coverage | zone median [m] | zone p95 [m] |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "candidate correct | outside 95 % | zone count | zone coverage | zone median [m] | zone p95 [m] |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const MethodResult& m : r.methods) {
     md << "| " << m.method << " | " << m.all.errors.count << " | " << cell(m.all.coverage, 3) << " | "
        << cell(m.all.errors.median_m, 3) << " | " << cell(m.all.errors.p95_m, 3) << " | " << cell(m.all.errors.rmse_m, 3)
        << " | " << cell(m.all.ambiguous_share, 3) << " | " << cell(m.all.crlb_m, 3) << " | "
        << cell(m.all.error_over_crlb, 2) << " | " << cell(m.all.candidate_correct_share, 3) << " | "
-       << m.active_zone.errors.count << " | " << cell(m.active_zone.coverage, 3) << " | "
+       << cell(m.all.nees_over_95_share, 3) << " | " << m.active_zone.errors.count << " | " << cell(m.active_zone.coverage, 3) << " | "
        << cell(m.active_zone.errors.median_m, 3) << " | " << cell(m.active_zone.errors.p95_m, 3) << " |\n";
   }
-  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – | – | 0 | – | – | – |\n";
+  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – | – | – | 0 | – | – | – |\n";
   return md.str();
 }
 
 std::string near_table_markdown(const RunResult& r, const Options& o) {
   std::ostringstream md;
   md << "Within " << o.near_range_m << " m (the targets' slice):\n\n"
-     << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | CRLB [m] | error/CRLB | candidate correct |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "| method | count | coverage | median [m] | p95 [m] | RMSE [m] | CRLB [m] | error/CRLB | candidate correct | "
+        "outside 95 % |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const MethodResult& m : r.methods) {
     if (m.absolute) continue;  // a fix has no neighbour, so no near slice
     const SubsetStats& n = m.near;
     md << "| " << m.method << " | " << n.errors.count << " | " << cell(n.coverage, 3) << " | "
        << cell(n.errors.median_m, 3) << " | " << cell(n.errors.p95_m, 3) << " | " << cell(n.errors.rmse_m, 3) << " | "
        << cell(n.crlb_m, 3) << " | " << cell(n.error_over_crlb, 2) << " | " << cell(n.candidate_correct_share, 3)
-       << " |\n";
+       << " | " << cell(n.nees_over_95_share, 3) << " |\n";
   }
-  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – |\n";
+  if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – | – |\n";
   return md.str();
 }
 

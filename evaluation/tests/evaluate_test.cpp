@@ -95,7 +95,8 @@ TEST(Evaluate, StatisticsPerMethodMatchTheHandComputedValues) {
   EXPECT_NEAR(*w.all.errors.p95_m, 0.58, kRounding);
   EXPECT_NEAR(*w.all.errors.rmse_m, std::sqrt(1.0285 / 13.0), kRounding);
   EXPECT_NEAR(*w.all.ambiguous_share, 1.0 / 16.0, kRounding);
-  EXPECT_FALSE(w.all.crlb_m || w.all.error_over_crlb || w.all.candidate_correct_share || w.all.nees_mean);
+  EXPECT_FALSE(w.all.crlb_m || w.all.error_over_crlb || w.all.candidate_correct_share || w.all.nees_mean ||
+               w.all.nees_over_95_share);
 
   const MethodResult& g = method(r, "gnss_diff");
   EXPECT_EQ(g.all.errors.count, 4u);
@@ -179,14 +180,15 @@ TEST(Evaluate, BinsErrorsByTrueRangeInFiveMetreSteps) {
 
 TEST(Evaluate, ReportsBoundCandidateAndConsistencyWhenTheColumnsExist) {
   RunInput run = fixture_run(false);
-  // Offsets (0.03, 0.04) -> error 0.05 m; bounds 0.1 and 0.025 m; covariance diag(0.0009, 0.0016).
+  // Offsets (0.03, 0.04) -> error 0.05 m; bounds 0.1 and 0.025 m; covariances diag(0.0009, 0.0016)
+  // and, too small for that error, diag(0.0001, 0.0004).
   const Eigen::Vector2d a = true_relative(0.35) + Eigen::Vector2d(0.03, 0.04);
   const Eigen::Vector2d b = true_relative(0.45) + Eigen::Vector2d(0.03, 0.04);
   std::ostringstream csv;
   csv << "time_s,ego_station_id,neighbour_station_id,x_forward_m,y_left_m,relative_heading_deg,range_m,method,status,"
          "cov_xx,cov_xy,cov_yy,crlb_m,candidate_correct\n"
       << "0.35,1,2," << test::num(a.x()) << "," << test::num(a.y()) << ",0,1,window,ok,0.0009,0,0.0016,0.1,1\n"
-      << "0.45,1,2," << test::num(b.x()) << "," << test::num(b.y()) << ",0,1,window,ok,0.0009,0,0.0016,0.025,0\n";
+      << "0.45,1,2," << test::num(b.x()) << "," << test::num(b.y()) << ",0,1,window,ok,0.0001,0,0.0004,0.025,0\n";
   std::istringstream in(csv.str());
   run.poses = read_poses(in, "poses.csv");
   ASSERT_TRUE(run.poses.errors.empty());
@@ -195,10 +197,13 @@ TEST(Evaluate, ReportsBoundCandidateAndConsistencyWhenTheColumnsExist) {
   EXPECT_NEAR(*w.all.crlb_m, 0.0625, kRounding);           // median of 0.1 and 0.025
   EXPECT_NEAR(*w.all.error_over_crlb, 1.25, kRounding);    // median of 0.5 and 2
   EXPECT_NEAR(*w.all.candidate_correct_share, 0.5, kRounding);
-  // 0.03^2 / 0.0009 + 0.04^2 / 0.0016 = 1 + 1; the offsets' rounding in the 10 m coordinates
-  // (~1e-15 m) over a 0.03 m sigma enters squared-relative: 1e-9 is ample.
+  // 0.03^2 / 0.0009 + 0.04^2 / 0.0016 = 1 + 1 and 0.03^2 / 0.0001 + 0.04^2 / 0.0004 = 9 + 4; the
+  // offsets' rounding in the 10 m coordinates (~1e-15 m) over a 0.01 m sigma enters
+  // squared-relative: 1e-9 is ample.
   constexpr double kNeesRounding = 1e-9;
-  EXPECT_NEAR(*w.all.nees_mean, 2.0, kNeesRounding);
+  EXPECT_NEAR(*w.all.nees_mean, (2.0 + 13.0) / 2.0, kNeesRounding);
+  // 2 lies inside the 95 % ellipse (5.99), 13 outside.
+  EXPECT_NEAR(*w.all.nees_over_95_share, 0.5, kRounding);
 }
 
 TEST(ReportJson, HasTheRequiredKeysInAStableOrderAndNullsInsteadOfNaN) {

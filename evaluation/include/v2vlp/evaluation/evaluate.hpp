@@ -27,7 +27,11 @@
 //  - crlb_m: median of the bound's position standard deviation; error_over_crlb: median of
 //    error / bound; candidate_correct_share: share of candidate_correct = 1; nees_mean: mean
 //    of e^T C^-1 e over poses with a positive-definite covariance (2 for a consistent
-//    estimator). Each only when its columns are in poses.csv, else null.
+//    estimator); nees_over_95_share: share of those poses whose error lies outside their
+//    covariance's 95 % ellipse (e^T C^-1 e > 5.99, the chi-square's 95 % point with 2 degrees
+//    of freedom; 0.05 when consistent). The mean is dominated by the few gross errors (a
+//    wrong minimum), the share by how often the covariance is too small. Each only when its
+//    columns are in poses.csv, else null.
 //  - gnss_diff (a baseline, only with gnss.csv, which needs links.csv): at the link instants of
 //    each (ego, neighbour) pair, thinned to at most one per gnss_diff_period_s, the
 //    neighbour's GNSS fix minus the ego's (each interpolated linearly in time to the instant,
@@ -147,7 +151,7 @@ struct SubsetStats {
   // Fix methods only (coverage over truth instants, see above); nullopt for relative poses.
   std::optional<std::size_t> truth_instants, covered_truth_instants;
   std::optional<double> coverage;
-  std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb, nees_mean;
+  std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb, nees_mean, nees_over_95_share;
 };
 
 struct RangeBin {
