@@ -48,12 +48,12 @@ Inputs (columns found by name):
 Per method: count (poses with a position that matched the truth), coverage, median, p95 and
 RMSE of the error, error versus true range (bins), share of ambiguous outputs, and when the
 columns exist crlb_m, error_over_crlb, candidate_correct_share, nees_mean and
-nees_over_95_share (outside the covariance's 95 % ellipse; 0.05 when consistent); the same for the
-active zone (true range <= 30 m and |y| <= 1.5 lane widths) and for the near slice (true
-range <= 10 m, --near-range: the slice issue 6's targets are stated on; report.md shows it as
-a second table per run). Percentiles interpolate linearly between order statistics (numpy's
-default). A pose without truth for either vehicle at its time is counted as unmatched, not
-evaluated.
+nees_over_95_share (outside the covariance's 95 % ellipse; 0.05 when consistent); the same
+for the active zone (true range <= 30 m and |y| <= 1.5 lane widths) and for the near slice
+(true range <= 10 m, --near-range: the slice issue 6's targets are stated on; report.md shows
+it as a second table per run). Percentiles interpolate linearly between order statistics
+(numpy's default). A pose without truth for either vehicle at its time is counted as unmatched,
+not evaluated.
 
 Writes into --out: report.json, report.md, error_cdf.png, error_vs_range.png, top_view.png,
 with --fixes also fix_error_cdf.png (all fixes against the active zone), and plot_data/ with

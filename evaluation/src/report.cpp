@@ -265,7 +265,8 @@ std::string run_table_markdown(const RunResult& r) {
        << cell(m.all.errors.median_m, 3) << " | " << cell(m.all.errors.p95_m, 3) << " | " << cell(m.all.errors.rmse_m, 3)
        << " | " << cell(m.all.ambiguous_share, 3) << " | " << cell(m.all.crlb_m, 3) << " | "
        << cell(m.all.error_over_crlb, 2) << " | " << cell(m.all.candidate_correct_share, 3) << " | "
-       << cell(m.all.nees_over_95_share, 3) << " | " << m.active_zone.errors.count << " | " << cell(m.active_zone.coverage, 3) << " | "
+       << cell(m.all.nees_over_95_share, 3) << " | " << m.active_zone.errors.count << " | "
+       << cell(m.active_zone.coverage, 3) << " | "
        << cell(m.active_zone.errors.median_m, 3) << " | " << cell(m.active_zone.errors.p95_m, 3) << " |\n";
   }
   if (r.methods.empty()) md << "| (no poses) | 0 | – | – | – | – | – | – | – | – | – | 0 | – | – | – |\n";

@@ -200,7 +200,9 @@ TEST(WindowPoseEstimator, AQueueKeepsItsTrueRangeAfterAGlitchDespiteTheNearerMir
   const OdometryNoise odometry(0.02, 150e-6 * 9.80665);
   constexpr double kStop = 4.0, kGlitchFrom = 6.0, kGlitchTo = 6.3, kEnd = 10.05;
   constexpr int kQueues = 12;
-  const auto glitch = [&](double t, std::uint32_t, double rss) { return t >= kGlitchFrom && t < kGlitchTo ? 1.3 * rss : rss; };
+  const auto glitch = [&](double t, std::uint32_t /*led*/, double rss) {
+    return t >= kGlitchFrom && t < kGlitchTo ? 1.3 * rss : rss;
+  };
   int wrong = 0, after = 0, glitch_rejected = 0;
   Rng rng(31);
   for (int q = 0; q < kQueues; ++q) {

@@ -151,7 +151,8 @@ struct SubsetStats {
   // Fix methods only (coverage over truth instants, see above); nullopt for relative poses.
   std::optional<std::size_t> truth_instants, covered_truth_instants;
   std::optional<double> coverage;
-  std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb, nees_mean, nees_over_95_share;
+  std::optional<double> ambiguous_share, candidate_correct_share, crlb_m, error_over_crlb;
+  std::optional<double> nees_mean, nees_over_95_share;
 };
 
 struct RangeBin {
