@@ -38,7 +38,8 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
     throw std::invalid_argument("LocalTrajectory::Options::heading_polynomial_degree must be in [0, 3]");
   for (std::size_t i = 0; i < beacons.size(); ++i) {
     const auto& b = beacons[i];
-    if (!std::isfinite(b.time_s) || !std::isfinite(b.yaw) || !b.displacement.allFinite())
+    if (!std::isfinite(b.time_s) || !std::isfinite(b.yaw) || !b.displacement.allFinite() ||
+        std::isinf(b.displacement_frame_time_s))
       throw std::invalid_argument("LocalTrajectory: non-finite beacon");
     if (i > 0 && !(b.time_s > beacons[i - 1].time_s))
       throw std::invalid_argument("LocalTrajectory: beacons must have strictly increasing times");
@@ -105,13 +106,24 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   positions_[0] = Eigen::Vector2d::Zero();
   for (int i = 0; i < n; ++i) yaws_[i] = angle_diff(yaw0_, smoothed_yaw(times_[i]));
   segments_.resize(n > 1 ? n - 1 : 0);
+  turn_times_.resize(n);
+  turn_times_[0] = times_[0];
   double c = std::cos(yaws_[0]), sn = std::sin(yaws_[0]);
   for (int i = 0; i + 1 < n; ++i) {
     Segment& seg = segments_[i];
     seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
     half_angle(seg.dpsi, &seg.half_sin, &seg.half_cos);
-    const Eigen::Vector2d& d = beacons[i + 1].displacement;
-    positions_[i + 1] = positions_[i] + Eigen::Vector2d(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
+    const BeaconSample& next = beacons[i + 1];
+    const Eigen::Vector2d& d = next.displacement;
+    if (std::isnan(next.displacement_frame_time_s)) {
+      turn_times_[i + 1] = times_[i];
+      positions_[i + 1] = positions_[i] + Eigen::Vector2d(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
+    } else {
+      turn_times_[i + 1] = next.displacement_frame_time_s;
+      const double a = angle_diff(yaw0_, smoothed_yaw(next.displacement_frame_time_s));
+      const double ca = std::cos(a), sa = std::sin(a);
+      positions_[i + 1] = positions_[i] + Eigen::Vector2d(ca * d.x() - sa * d.y(), sa * d.x() + ca * d.y());
+    }
     const double cd = 1.0 - 2.0 * seg.half_sin * seg.half_sin, sd = 2.0 * seg.half_sin * seg.half_cos;
     const double c_next = c * cd - sn * sd;
     sn = sn * cd + c * sd;
@@ -125,14 +137,15 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   ref_pose_ = integrated_pose(t_ref);
   ref_rotation_t_ = ref_pose_.rotation().transpose();
 
-  // Each displacement is rotated by the smoothed heading at the start of its segment, whose
-  // derivative with respect to c_j is (t_{i-1} - t_ref)^j: the rotated displacement turns by it.
+  // Each displacement is rotated by the smoothed heading at the start of its segment (or at its
+  // frame's time), whose derivative with respect to c_j is (t - t_ref)^j: the rotated
+  // displacement turns by it.
   const int nj = terms - 1;
   position_jacobians_.assign(n, PositionJacobian::Zero(2, nj));
   for (int i = 1; i < n; ++i) {
     const Eigen::Vector2d step = positions_[i] - positions_[i - 1];
     const Eigen::Vector2d turned(-step.y(), step.x());
-    const double tau = times_[i - 1] - t_ref;
+    const double tau = turn_times_[i] - t_ref;
     position_jacobians_[i] = position_jacobians_[i - 1];
     double p = tau;
     for (int j = 0; j < nj; ++j, p *= tau) position_jacobians_[i].col(j) += turned * p;

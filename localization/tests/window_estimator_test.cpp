@@ -67,10 +67,7 @@ TEST(LocalTrajectory, SmoothingAveragesCompassWhiteNoise) {
 // (the fit is linear and t^j is in its basis): the change of the relative poses over delta is
 // the Jacobian, up to the curvature of the map (second order: delta = 1e-6 rad leaves ~1e-6
 // relative).
-TEST(LocalTrajectory, PoseJacobianMatchesAShiftOfTheHeadingCoefficients) {
-  Scene s;
-  s.ego_motion = Motion{{3.0, -2.0}, 0.4, 14.0, 0.25};
-  const auto beacons = s.beacons(s.ego_motion);
+void expect_jacobian_matches_a_shift_of_the_headings(const Scene& s, const std::vector<BeaconSample>& beacons) {
   const LocalTrajectory tr(beacons, s.t_ref);
   ASSERT_EQ(tr.heading_terms(), 3);
   constexpr double kDelta = 1e-6;
@@ -96,6 +93,39 @@ TEST(LocalTrajectory, PoseJacobianMatchesAShiftOfTheHeadingCoefficients) {
       EXPECT_NEAR(numeric[2], analytic[2], 1e-6) << "c_" << j << " at t = " << t;
     }
   }
+}
+
+TEST(LocalTrajectory, PoseJacobianMatchesAShiftOfTheHeadingCoefficients) {
+  Scene s;
+  s.ego_motion = Motion{{3.0, -2.0}, 0.4, 14.0, 0.25};
+  expect_jacobian_matches_a_shift_of_the_headings(s, s.beacons(s.ego_motion));
+}
+
+// A displacement given in the body frame of an earlier instant (a receiver's pseudo-beacon, in
+// the frame of the beacon whose compass turned its odometry: BeaconSample::
+// displacement_frame_time_s) traces the same path, and the smoothed heading at that instant turns
+// it: so does the Jacobian, which here differs from the previous beacon's turn by ~0.1 m/rad.
+TEST(LocalTrajectory, ADisplacementInAnEarlierFrameGivesTheSamePathAndItsOwnJacobian) {
+  Scene s;
+  s.ego_motion = Motion{{3.0, -2.0}, 0.4, 14.0, 0.25};
+  const auto beacons = s.beacons(s.ego_motion);
+  // Every displacement from the fourth on, in the frame of the beacon two before its segment's
+  // start: turned by the heading change between them (the compass is exact here).
+  auto framed = beacons;
+  for (std::size_t i = 3; i < framed.size(); ++i) {
+    const double turn = angle_diff(beacons[i - 3].yaw, beacons[i - 1].yaw);
+    framed[i].displacement = Pose2{Eigen::Vector2d::Zero(), turn}.rotation() * beacons[i].displacement;
+    framed[i].displacement_frame_time_s = beacons[i - 3].time_s;
+  }
+  const LocalTrajectory plain(beacons, s.t_ref), tr(framed, s.t_ref);
+  double jacobians_differ = 0.0;
+  for (double t = s.t_ref - s.window_s; t <= s.t_ref + 1e-9; t += 0.0037) {
+    EXPECT_NEAR((tr.relative_pose(t).position - plain.relative_pose(t).position).norm(), 0.0, kTrajectoryTolM) << t;
+    jacobians_differ =
+        std::max(jacobians_differ, (tr.relative_pose_jacobian(t) - plain.relative_pose_jacobian(t)).norm());
+  }
+  EXPECT_GT(jacobians_differ, 0.05);
+  expect_jacobian_matches_a_shift_of_the_headings(s, framed);
 }
 
 // The fit's coefficient covariance is the spread of the coefficients over compass noise draws.

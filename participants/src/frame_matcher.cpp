@@ -450,8 +450,18 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
   // First beacon at or after t.
   std::size_t k = 0;
   while (beacons[k].time_s < t) ++k;
+  constexpr double kNoFrame = std::numeric_limits<double>::quiet_NaN();
   if (beacons[k].time_s == t) {
-    out = {beacons[k].yaw, beacons[k].odometry, beacons[k].segment, beacons[k].variance};
+    const BeaconRecord& b = beacons[k];
+    out = {b.yaw, b.odometry, b.segment, b.variance, kNoFrame, b.yaw};
+    // The odometry reaching b came through the interval before it, in that interval's frame; a
+    // chain starting at b has none before it, and b's own frame holds what follows.
+    if (b.segment != 0) {
+      const bool chained = k > 0 && beacons[k - 1].segment == b.segment;
+      const BeaconRecord& f = chained ? beacons[k - 1] : b;
+      out.frame_time_s = f.time_s;
+      out.frame_yaw = f.yaw;
+    }
     return Lookup::ok;
   }
   const BeaconRecord& a = beacons[k - 1];
@@ -464,10 +474,14 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
     out.odometry = a.odometry + f * (b.odometry - a.odometry);
     out.segment = b.segment;
     out.variance = a.variance + f * (b.variance - a.variance);
+    out.frame_time_s = a.time_s;  // the interval's displacement was turned by a's compass
+    out.frame_yaw = a.yaw;
   } else {
     out.odometry = Eigen::Vector2d::Zero();
     out.segment = 0;
     out.variance = 0.0;
+    out.frame_time_s = std::numeric_limits<double>::quiet_NaN();
+    out.frame_yaw = out.yaw;
   }
   return Lookup::ok;
 }
@@ -529,6 +543,10 @@ FrameMatcher::Lookup FrameMatcher::try_match(const PhotodiodeData& s, MatchedSam
   m.rx_segment = rxs.segment;
   m.tx_odometry_variance = txs.variance;
   m.rx_odometry_variance = rxs.variance;
+  m.tx_odometry_frame_time_s = txs.frame_time_s;
+  m.rx_odometry_frame_time_s = rxs.frame_time_s;
+  m.tx_odometry_frame_yaw = txs.frame_yaw;
+  m.rx_odometry_frame_yaw = rxs.frame_yaw;
   m.emitter = *emitter;
   m.detector = *ego_.find_detector(s.detector_id);
   return Lookup::ok;

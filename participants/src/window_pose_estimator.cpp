@@ -161,10 +161,21 @@ std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& 
     Instant next{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
                  s.tx_segment, s.rx_odometry_variance, s.tx_odometry_variance, {}};
     if (!n.instants.empty()) {
-      // The odometry is in world axes from the compass: back into the previous instant's body frame.
+      // The odometry is in world axes from the compass: back into the previous instant's body
+      // frame, and, when the step lies within one beacon interval, into the frame of the beacon
+      // whose compass reading turned it. A step across beacons (a gap in the light) has several
+      // readings' headings in it: it keeps the previous instant's frame alone.
       const Instant& p = n.instants.back();
-      next.rx_step = rot(-p.rx_yaw) * (next.rx_odometry - p.rx_odometry);
-      next.tx_step = rot(-p.tx_yaw) * (next.tx_odometry - p.tx_odometry);
+      const Eigen::Vector2d rx_d = next.rx_odometry - p.rx_odometry, tx_d = next.tx_odometry - p.tx_odometry;
+      next.rx_step = rot(-p.rx_yaw) * rx_d;
+      next.tx_step = rot(-p.tx_yaw) * tx_d;
+      const auto within = [&](double frame_time) {
+        return p.time_s >= frame_time - kTimeEpsilon ? frame_time : std::numeric_limits<double>::quiet_NaN();
+      };
+      next.rx_frame_time_s = within(s.rx_odometry_frame_time_s);
+      next.tx_frame_time_s = within(s.tx_odometry_frame_time_s);
+      next.rx_framed_step = rot(-s.rx_odometry_frame_yaw) * rx_d;
+      next.tx_framed_step = rot(-s.tx_odometry_frame_yaw) * tx_d;
     }
     n.instants.push_back(std::move(next));
     while (n.instants.front().time_s < s.time_s - options_.window_s - kTimeEpsilon ||
@@ -243,8 +254,16 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
       eb.yaw = i.rx_yaw;
       nb.yaw = i.tx_yaw;
       if (k > from) {
-        eb.displacement = i.rx_step;
-        nb.displacement = i.tx_step;
+        // In its beacon's frame when that beacon lies inside the window, where the smoothing
+        // polynomial knows the heading: before it, an extrapolated heading would turn the step.
+        const double start = n.instants[from].time_s - kTimeEpsilon;
+        const auto set = [&](BeaconSample* b, const Eigen::Vector2d& step, const Eigen::Vector2d& framed, double t) {
+          const bool inside = t >= start;  // false for NaN
+          b->displacement = inside ? framed : step;
+          if (inside) b->displacement_frame_time_s = t;
+        };
+        set(&eb, i.rx_step, i.rx_framed_step, i.rx_frame_time_s);
+        set(&nb, i.tx_step, i.tx_framed_step, i.tx_frame_time_s);
       }
       ego_b->push_back(eb);
       nb_b->push_back(nb);

@@ -302,6 +302,53 @@ TEST(FrameMatcher, IntegratesDisplacementsInTheBodyFrameOfThePreviousBeacon) {
   EXPECT_NE(m1[0].tx_segment, 0u);
 }
 
+// The odometry between two beacons is the later one's displacement, turned into world axes by
+// the earlier one's compass reading: each sample names that beacon (its time and yaw), so that
+// R(-yaw) gives the declared body-frame displacement back, free of the interpolated heading. At
+// a beacon's own time the odometry came through the interval before it; a chain's first beacon
+// frames what follows it; with no odometry there is no frame.
+TEST(FrameMatcher, NamesTheBeaconWhoseCompassTurnedEachSamplesOdometry) {
+  Fixture f;
+  for (double t : {0.0, 0.1, 0.2, 0.3}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+  const Eigen::Vector2d d1(1.0, 0.1), d2(1.2, -0.2);
+  f.matcher.add_beacon(beacon(kNeighbour, 0.0, 350.0, {0.0, 0.0}, -1.0));  // the chain starts here
+  f.matcher.add_beacon(beacon(kNeighbour, 0.1, 5.0, d1));                  // across north
+  f.matcher.add_beacon(beacon(kNeighbour, 0.2, 30.0, d2));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.3, 40.0, {0.0, 0.0}, -1.0));  // the chain breaks
+  struct Expected {
+    double t, frame_time_s, frame_heading_deg, ego_frame_time_s;
+  };
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  std::vector<MatchedSample> got;
+  // The ego's beacons declare zero displacements: one chain, framed the same way.
+  for (const Expected& e : {Expected{0.0, 0.0, 350.0, 0.0}, Expected{0.05, 0.0, 350.0, 0.0},
+                            Expected{0.1, 0.0, 350.0, 0.0}, Expected{0.15, 0.1, 5.0, 0.1},
+                            Expected{0.2, 0.1, 5.0, 0.1}, Expected{0.25, kNone, 0.0, 0.2}}) {
+    const auto m = f.matcher.add_sample(sample(e.t));
+    ASSERT_EQ(m.size(), 1u) << e.t;
+    got.push_back(m[0]);
+    EXPECT_EQ(m[0].rx_odometry_frame_time_s, e.ego_frame_time_s) << e.t;
+    if (std::isnan(e.frame_time_s)) {
+      EXPECT_TRUE(std::isnan(m[0].tx_odometry_frame_time_s)) << e.t;
+      continue;
+    }
+    EXPECT_EQ(m[0].tx_odometry_frame_time_s, e.frame_time_s) << e.t;
+    EXPECT_NEAR(angle_diff(m[0].tx_odometry_frame_yaw, heading_deg_to_yaw(e.frame_heading_deg)), 0.0, kYawTolerance)
+        << e.t;
+  }
+  // Turned back by its frame's yaw, the odometry between two samples of one interval is the
+  // declared displacement's share. The yaw interpolated at the start of the step from 0.15 s
+  // (17.5 deg) would turn that one 12.5 deg off.
+  const auto body_step = [&](int from, int to) -> Eigen::Vector2d {
+    return Pose2{Eigen::Vector2d::Zero(), got[to].tx_odometry_frame_yaw}.rotation().transpose() *
+           (got[to].tx_odometry - got[from].tx_odometry);
+  };
+  EXPECT_NEAR((body_step(0, 1) - 0.5 * d1).norm(), 0.0, kOdometryTolerance);
+  EXPECT_NEAR((body_step(1, 2) - 0.5 * d1).norm(), 0.0, kOdometryTolerance);
+  EXPECT_NEAR((body_step(2, 3) - 0.5 * d2).norm(), 0.0, kOdometryTolerance);
+  EXPECT_NEAR((body_step(3, 4) - 0.5 * d2).norm(), 0.0, kOdometryTolerance);
+}
+
 TEST(FrameMatcher, AccumulatesTheDeclaredOdometryVarianceAlongTheChain) {
   Fixture f;
   f.matcher.add_beacon(beacon(kEgo, 0.0, 0.0, {0.0, 0.0}, -1.0));

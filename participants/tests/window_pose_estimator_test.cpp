@@ -103,9 +103,8 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
   // of 2 in either direction falls out.
   constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
   // Each vehicle's compass carries a constant bias of 0.5 deg (the options' default, inside the
-  // heading prior) but no white noise: the window model takes the heading changes inside the
-  // window as exact (WindowProblem has no trajectory noise), so white compass noise is not in the
-  // reported covariance (with 0.06 deg per beacon the multi-face NEES is already ~60).
+  // heading prior) but no white noise: the receiver noise alone against the covariance. The next
+  // test adds the white noise, at highway speed, where it also enters the odometry.
   constexpr double kCompassWhite = 0.0, kCompassBias = 0.008726646259971648;  // 0.5 deg
   const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
   for (const bool multiface : {false, true}) {
@@ -123,6 +122,53 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
         if (p.status != "ok" || p.time_s < next - 1e-9) continue;
         next = p.time_s + 1.0;
         const Eigen::Vector2d e = p.position_body - truth(ego, leader, p.time_s).position;
+        sum += e.dot(p.covariance->ldlt().solve(e));
+        ++n;
+      }
+    }
+    ASSERT_GE(n, 100) << (multiface ? "multiface" : "single");
+    const double mean = sum / n;
+    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
+    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
+    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+  }
+}
+
+// At highway speed the compass's white noise enters the odometry too: the matcher turns each
+// beacon interval's displacement into world axes with the earlier beacon's reading, and the
+// window must turn a step back with that same reading (MatchedSample::*_odometry_frame_*). With
+// the heading interpolated at the step's start instead, every step keeps a share of two
+// readings' noise, (n_k - n_k+1) |d|: ~7 mm per beacon at 30 m/s, which no model carries and
+// which the multi-face receiver, locating a car in the next lane to ~1 cm, sees: its mean NEES
+// measured 4.9 that way (25 % of the poses outside their 95 % ellipse), 2.0 with each step in
+// its beacon's frame (5 %); the single photodiode's (~2.5 cm) 2.5 and 1.9. The band and the
+// independence of the samples as in the test above; 0.5 deg of white noise and of bias. The car
+// is 6.5-12 m ahead (its tail lights 2-7.5 m ahead of the ego's nose): nearer, the light reaches
+// the side faces so steeply that a few fits take the mirror basin, metres off, whose NEES says
+// nothing of the covariance.
+TEST(WindowPoseEstimator, AtHighwaySpeedWithCompassWhiteNoiseTheWindowErrorIsConsistentWithItsReportedCovariance) {
+  constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
+  const double compass = deg_to_rad(0.5);
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  for (const bool multiface : {false, true}) {
+    Rng rng(multiface ? 177 : 178);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double sum = 0.0;
+    int n = 0;
+    for (int scene = 0; scene < 50; ++scene) {
+      auto ego = random_pair(rng, multiface).first;
+      ego.motion.speed = 25.0 + 10.0 * u(rng);
+      ego.motion.yaw_rate = -0.01 + 0.02 * u(rng);
+      const Vehicle other = v2vlp::test::next_lane(ego, 2, 6.5 + 5.5 * u(rng));
+      WindowPoseEstimatorOptions o;
+      o.snapshot = false;
+      WindowPoseEstimator est(ego.config, o);
+      const Stream r = run(ego, {other}, 3.05, est, &rng, &noise, compass, compass);
+      double next = 1.0;
+      for (const auto& p : only(r.poses, "window")) {
+        if (p.status != "ok" || p.time_s < next - 1e-9) continue;
+        next = p.time_s + 1.0;
+        const Eigen::Vector2d e = p.position_body - truth(ego, other, p.time_s).position;
         sum += e.dot(p.covariance->ldlt().solve(e));
         ++n;
       }

@@ -11,6 +11,7 @@
 // nuisance states instead of treating the heading changes as exact.
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "v2vlp/localization/vehicle.hpp"
@@ -23,6 +24,13 @@ struct BeaconSample {
   // Displacement of the vehicle centre since the previous beacon, in the body frame of the
   // previous beacon (x forward, y left) [m]. Ignored for the first beacon of a window.
   Eigen::Vector2d displacement = Eigen::Vector2d::Zero();
+  // When finite: the displacement is in the body frame at this time instead, and the smoothed
+  // heading there turns it. For pseudo-beacons between two of a vehicle's real beacons: their
+  // odometry was turned into world axes by the earlier beacon's compass reading. Turned back by
+  // that same reading, a step is the odometer's own again, in that beacon's frame; turned back
+  // by the yaw interpolated at the previous pseudo-beacon, it would keep a share of two
+  // readings' white noise, which no model carries (up to ~7 mm of path at 30 m/s).
+  double displacement_frame_time_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 class LocalTrajectory {
@@ -90,6 +98,7 @@ class LocalTrajectory {
   Pose2 ref_pose_;                          // integrated pose at t_ref
   Eigen::Matrix2d ref_rotation_t_;          // its R^T: the integrated frame -> the reference frame
   std::vector<PositionJacobian> position_jacobians_;  // d positions_ / d c_j, j >= 1
+  std::vector<double> turn_times_;  // [i]: the time whose smoothed heading turns displacement i
   PositionJacobian ref_position_jacobian_;
   Eigen::MatrixXd unit_covariance_;         // (A^T A)^-1 in powers of (t - t_ref)
   double residual_rms_ = 0.0;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -77,6 +78,14 @@ struct MatchedSample {
   // beacons' displacement_std_m squared (interpolated like the position). The difference between
   // two samples of one segment is the variance of the odometry between them.
   double tx_odometry_variance = 0.0, rx_odometry_variance = 0.0;
+  // The beacon whose compass heading turned the odometry reaching time_s into world axes (the
+  // one that starts the beacon interval holding time_s; at a beacon's own time, the one before
+  // it): its time and that yaw. NaN time: no odometry reaches time_s. R(-yaw) turns an odometry
+  // difference inside that interval back into that beacon's body frame without the compass noise
+  // the interpolated yaw mixes in (LocalTrajectory's BeaconSample::displacement_frame_time_s).
+  double tx_odometry_frame_time_s = std::numeric_limits<double>::quiet_NaN();
+  double rx_odometry_frame_time_s = std::numeric_limits<double>::quiet_NaN();
+  double tx_odometry_frame_yaw = 0.0, rx_odometry_frame_yaw = 0.0;
   MountedEmitter emitter;    // from the neighbour's latest beacon
   MountedDetector detector;  // from the ego configuration
 };
@@ -221,6 +230,7 @@ class FrameMatcher {
     Eigen::Vector2d odometry;
     std::uint64_t segment;
     double variance;
+    double frame_time_s, frame_yaw;  // MatchedSample::*_odometry_frame_*
   };
   enum class Lookup { ok, pending, rejected };
 

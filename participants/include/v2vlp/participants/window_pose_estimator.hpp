@@ -173,9 +173,15 @@ class WindowPoseEstimator final : public PoseEstimator {
     std::uint64_t rx_segment, tx_segment;
     double rx_odometry_variance, tx_odometry_variance;
     std::vector<RssObservation> readings;
-    // Each vehicle's displacement since the previous instant, in that instant's body frame: its
-    // pseudo-beacon's, formed once (every window update that holds the instant asks for it).
+    // Each vehicle's displacement since the previous instant: its pseudo-beacon's, formed once
+    // (every window update that holds the instant asks for it). In the previous instant's body
+    // frame (*_step), and in the body frame of the beacon whose compass turned it into world
+    // axes, at *_frame_time_s (MatchedSample; NaN: none), which the window takes when that beacon
+    // lies inside it (LocalTrajectory::BeaconSample::displacement_frame_time_s).
     Eigen::Vector2d rx_step = Eigen::Vector2d::Zero(), tx_step = Eigen::Vector2d::Zero();
+    Eigen::Vector2d rx_framed_step = Eigen::Vector2d::Zero(), tx_framed_step = Eigen::Vector2d::Zero();
+    double rx_frame_time_s = std::numeric_limits<double>::quiet_NaN();
+    double tx_frame_time_s = std::numeric_limits<double>::quiet_NaN();
   };
   struct Previous {
     double time_s;
