@@ -109,6 +109,9 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   turn_times_.resize(n);
   turn_times_[0] = times_[0];
   double c = std::cos(yaws_[0]), sn = std::sin(yaws_[0]);
+  // The displacements framed at one beacon's time come in runs (every pseudo-beacon of its
+  // interval): one sincos a run.
+  double frame_t = std::numeric_limits<double>::quiet_NaN(), frame_c = 1.0, frame_s = 0.0;
   for (int i = 0; i + 1 < n; ++i) {
     Segment& seg = segments_[i];
     seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
@@ -120,9 +123,14 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
       positions_[i + 1] = positions_[i] + Eigen::Vector2d(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
     } else {
       turn_times_[i + 1] = next.displacement_frame_time_s;
-      const double a = angle_diff(yaw0_, smoothed_yaw(next.displacement_frame_time_s));
-      const double ca = std::cos(a), sa = std::sin(a);
-      positions_[i + 1] = positions_[i] + Eigen::Vector2d(ca * d.x() - sa * d.y(), sa * d.x() + ca * d.y());
+      if (!(next.displacement_frame_time_s == frame_t)) {
+        frame_t = next.displacement_frame_time_s;
+        const double a = angle_diff(yaw0_, smoothed_yaw(frame_t));
+        frame_c = std::cos(a);
+        frame_s = std::sin(a);
+      }
+      positions_[i + 1] =
+          positions_[i] + Eigen::Vector2d(frame_c * d.x() - frame_s * d.y(), frame_s * d.x() + frame_c * d.y());
     }
     const double cd = 1.0 - 2.0 * seg.half_sin * seg.half_sin, sd = 2.0 * seg.half_sin * seg.half_cos;
     const double c_next = c * cd - sn * sd;
