@@ -329,6 +329,7 @@ void FrameMatcher::restart_station(std::uint32_t id, double last_s, double now_s
                     " s to " + std::to_string(now_s) + " s (more than history_s): its history restarts");
   stations_.erase(id);
   last_beacon_time_.erase(id);
+  last_matched_time_.erase(id);
   ended_.push_back({id, EndReason::time_reset});
   if (id == ego_.station_id) {
     // Everything is of the old time base: the neighbours' histories (their beacons are judged
@@ -337,6 +338,7 @@ void FrameMatcher::restart_station(std::uint32_t id, double last_s, double now_s
     stations_.clear();
     last_beacon_time_.clear();
     last_sample_time_.clear();
+    last_matched_time_.clear();
     for (const auto& p : pending_)
       reject(RejectReason::stale, p.tx_station_id, describe(p) + ": waited across a restart of the ego's clock");
     pending_.clear();
@@ -362,6 +364,7 @@ bool FrameMatcher::drop_station(std::uint32_t id) {
   // samples are rejected (unknown_neighbour) at the next drain; a late sample of it finds no
   // beacons (unknown_neighbour), one of a neighbour that came back is older than its history.
   last_beacon_time_.erase(id);
+  last_matched_time_.erase(id);
   for (auto it = last_sample_time_.begin(); it != last_sample_time_.end();)
     it = std::get<1>(it->first) == id ? last_sample_time_.erase(it) : std::next(it);
   return stations_.erase(id) > 0;
@@ -549,6 +552,24 @@ FrameMatcher::Lookup FrameMatcher::try_match(const PhotodiodeData& s, MatchedSam
   m.rx_odometry_frame_yaw = rxs.frame_yaw;
   m.emitter = *emitter;
   m.detector = *ego_.find_detector(s.detector_id);
+  // The beacons since the neighbour's previous completed sample (MatchedSample::tx_beacons).
+  auto last = last_matched_time_.find(s.tx_station_id);
+  if (last == last_matched_time_.end()) {
+    last_matched_time_.emplace(s.tx_station_id, s.time_s);
+  } else if (s.time_s > last->second) {
+    m.beacons_since_s = last->second;
+    const auto since = [&](const Station& st, std::vector<MatchedSample::Beacon>& out) {
+      const auto& bs = st.beacons;
+      std::size_t k = bs.size();
+      while (k > 0 && bs[k - 1].time_s >= s.time_s) --k;
+      std::size_t j = k;
+      while (j > 0 && bs[j - 1].time_s >= last->second) --j;
+      for (; j < k; ++j) out.push_back({bs[j].time_s, bs[j].yaw, bs[j].odometry, bs[j].segment, bs[j].variance});
+    };
+    since(tx->second, m.tx_beacons);
+    since(rx->second, m.rx_beacons);
+    last->second = s.time_s;
+  }
   return Lookup::ok;
 }
 

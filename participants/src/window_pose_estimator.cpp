@@ -160,30 +160,107 @@ std::vector<RelativePoseEstimate> WindowPoseEstimator::add(const MatchedSample& 
     if (!n.instants.empty()) update(s.tx_station_id, n, out);
     Instant next{s.time_s, s.rx_yaw, s.tx_yaw, s.rx_odometry, s.tx_odometry, s.rx_segment,
                  s.tx_segment, s.rx_odometry_variance, s.tx_odometry_variance, {}};
-    if (!n.instants.empty()) {
-      // The odometry is in world axes from the compass: back into the previous instant's body
-      // frame, and, when the step lies within one beacon interval, into the frame of the beacon
-      // whose compass reading turned it. A step across beacons (a gap in the light) has several
-      // readings' headings in it: it keeps the previous instant's frame alone.
-      const Instant& p = n.instants.back();
-      const Eigen::Vector2d rx_d = next.rx_odometry - p.rx_odometry, tx_d = next.tx_odometry - p.tx_odometry;
-      next.rx_step = rot(-p.rx_yaw) * rx_d;
-      next.tx_step = rot(-p.tx_yaw) * tx_d;
-      const auto within = [&](double frame_time) {
-        return p.time_s >= frame_time - kTimeEpsilon ? frame_time : std::numeric_limits<double>::quiet_NaN();
-      };
-      next.rx_frame_time_s = within(s.rx_odometry_frame_time_s);
-      next.tx_frame_time_s = within(s.tx_odometry_frame_time_s);
-      next.rx_framed_step = rot(-s.rx_odometry_frame_yaw) * rx_d;
-      next.tx_framed_step = rot(-s.tx_odometry_frame_yaw) * tx_d;
-    }
-    n.instants.push_back(std::move(next));
+    if (!n.instants.empty()) append_bridged(n, s, std::move(next));
+    else n.instants.push_back(std::move(next));
     while (n.instants.front().time_s < s.time_s - options_.window_s - kTimeEpsilon ||
            n.instants.size() > static_cast<std::size_t>(options_.max_instants))
       n.instants.pop_front();
   }
   n.instants.back().readings.push_back({n.instants.back().time_s, s.detector_id, s.led_id, s.rss_w});
   return out;
+}
+
+namespace {
+// One vehicle's side of an instant, for the bridging below.
+struct Side {
+  double time_s, yaw;
+  Eigen::Vector2d odometry;
+  double variance;
+};
+}  // namespace
+
+void WindowPoseEstimator::append_bridged(Neighbour& n, const MatchedSample& s, Instant next) {
+  // The odometry is in world axes, each beacon interval's share turned by the compass reading of
+  // the beacon that starts it. A step is turned back into the body frame of that beacon when it
+  // lies inside one interval (with the yaw interpolated at the step's start it would keep a share
+  // of two readings' white noise, which no model carries). A step across beacons (a gap in the
+  // light, or beacons between the samples' times) is split at them: bridge instants without
+  // readings at each vehicle's beacons in between (MatchedSample::tx_beacons), every part then
+  // inside one interval of either vehicle. Without the beacons (the previous instant is not the
+  // matcher's previous sample of this neighbour, or a chain restarted) a step keeps the
+  // previous instant's frame alone.
+  const Instant p = n.instants.back();
+  const bool lists = s.beacons_since_s <= p.time_s + kTimeEpsilon && p.rx_segment == s.rx_segment &&
+                     p.tx_segment == s.tx_segment && s.rx_segment != 0 && s.tx_segment != 0;
+  static const std::vector<MatchedSample::Beacon> kNone;
+  const std::vector<MatchedSample::Beacon>& rx_beacons = lists ? s.rx_beacons : kNone;
+  const std::vector<MatchedSample::Beacon>& tx_beacons = lists ? s.tx_beacons : kNone;
+  // A vehicle's state at t in (p, s): its beacon there, or interpolated between its known states
+  // (p, its beacons, s) as the matcher interpolates between beacons.
+  const auto state_at = [&](const std::vector<MatchedSample::Beacon>& beacons, const Side& from, const Side& to,
+                            double t) {
+    Side a = from, b = to;
+    for (const auto& x : beacons) {
+      if (x.time_s <= p.time_s + kTimeEpsilon) continue;
+      const Side here{x.time_s, x.yaw, x.odometry, x.variance};
+      if (x.time_s <= t + kTimeEpsilon) a = here;
+      else {
+        b = here;
+        break;
+      }
+    }
+    if (std::abs(a.time_s - t) <= kTimeEpsilon) return a;
+    const double f = (t - a.time_s) / (b.time_s - a.time_s);
+    return Side{t, wrap_pi(a.yaw + f * angle_diff(a.yaw, b.yaw)), a.odometry + f * (b.odometry - a.odometry),
+                a.variance + f * (b.variance - a.variance)};
+  };
+  // The frame of a step leaving time u: the vehicle's latest beacon at or before u; before its
+  // first beacon since p, the sample's own frame when that begins at or before u.
+  const auto frame = [&](const std::vector<MatchedSample::Beacon>& beacons, double u, double sample_frame_time,
+                         double sample_frame_yaw, double* yaw) {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    for (const auto& x : beacons) {
+      if (x.time_s > u + kTimeEpsilon) break;
+      t = x.time_s;
+      *yaw = x.yaw;
+    }
+    if (std::isnan(t) && sample_frame_time <= u + kTimeEpsilon) {
+      t = sample_frame_time;
+      *yaw = sample_frame_yaw;
+    }
+    return t;
+  };
+  const auto link = [&](const Instant& u, Instant& w) {
+    const Eigen::Vector2d rx_d = w.rx_odometry - u.rx_odometry, tx_d = w.tx_odometry - u.tx_odometry;
+    w.rx_step = rot(-u.rx_yaw) * rx_d;
+    w.tx_step = rot(-u.tx_yaw) * tx_d;
+    double rx_yaw = 0.0, tx_yaw = 0.0;
+    w.rx_frame_time_s = frame(rx_beacons, u.time_s, s.rx_odometry_frame_time_s, s.rx_odometry_frame_yaw, &rx_yaw);
+    w.tx_frame_time_s = frame(tx_beacons, u.time_s, s.tx_odometry_frame_time_s, s.tx_odometry_frame_yaw, &tx_yaw);
+    w.rx_framed_step = rot(-rx_yaw) * rx_d;
+    w.tx_framed_step = rot(-tx_yaw) * tx_d;
+  };
+  // Bridge times: either vehicle's beacons strictly between p and s.
+  std::vector<double> times;
+  for (const auto* beacons : {&rx_beacons, &tx_beacons})
+    for (const auto& x : *beacons)
+      if (x.time_s > p.time_s + kTimeEpsilon && x.time_s < s.time_s - kTimeEpsilon) times.push_back(x.time_s);
+  std::sort(times.begin(), times.end());
+  const Side rx_p{p.time_s, p.rx_yaw, p.rx_odometry, p.rx_odometry_variance},
+      tx_p{p.time_s, p.tx_yaw, p.tx_odometry, p.tx_odometry_variance};
+  const Side rx_s{s.time_s, s.rx_yaw, s.rx_odometry, s.rx_odometry_variance},
+      tx_s{s.time_s, s.tx_yaw, s.tx_odometry, s.tx_odometry_variance};
+  double last = p.time_s;
+  for (double t : times) {
+    if (t <= last + kTimeEpsilon) continue;  // both vehicles' beacons at one time: one bridge
+    last = t;
+    const Side rx = state_at(rx_beacons, rx_p, rx_s, t), tx = state_at(tx_beacons, tx_p, tx_s, t);
+    Instant b{t, rx.yaw, tx.yaw, rx.odometry, tx.odometry, s.rx_segment, s.tx_segment, rx.variance, tx.variance, {}};
+    link(n.instants.back(), b);
+    n.instants.push_back(std::move(b));
+  }
+  link(n.instants.back(), next);
+  n.instants.push_back(std::move(next));
 }
 
 void WindowPoseEstimator::update(std::uint32_t id, Neighbour& n, std::vector<RelativePoseEstimate>& out) {

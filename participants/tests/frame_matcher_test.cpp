@@ -349,6 +349,37 @@ TEST(FrameMatcher, NamesTheBeaconWhoseCompassTurnedEachSamplesOdometry) {
   EXPECT_NEAR((body_step(3, 4) - 0.5 * d2).norm(), 0.0, kOdometryTolerance);
 }
 
+// Each sample lists both vehicles' beacons since the previous sample of its neighbour that the
+// matcher completed (at or after that time, before its own): those a gap in the light hides
+// from the estimator. The first sample has no previous one.
+TEST(FrameMatcher, ListsTheBeaconsSinceTheNeighboursPreviousSample) {
+  Fixture f;
+  for (double t : {0.0, 0.1, 0.2, 0.3, 0.4}) f.matcher.add_beacon(beacon(kEgo, t, 0.0));
+  f.matcher.add_beacon(beacon(kNeighbour, 0.05, 0.0, {0.0, 0.0}, -1.0));
+  for (double t : {0.15, 0.25, 0.35}) f.matcher.add_beacon(beacon(kNeighbour, t, 10.0 * t, {0.5, 0.0}));
+  const auto first = f.matcher.add_sample(sample(0.1));
+  const auto after_gap = f.matcher.add_sample(sample(0.3));
+  ASSERT_EQ(first.size(), 1u);
+  ASSERT_EQ(after_gap.size(), 1u);
+  EXPECT_TRUE(std::isnan(first[0].beacons_since_s));
+  EXPECT_TRUE(first[0].tx_beacons.empty() && first[0].rx_beacons.empty());
+  EXPECT_EQ(after_gap[0].beacons_since_s, 0.1);
+  const auto times = [](const std::vector<MatchedSample::Beacon>& bs) {
+    std::vector<double> t;
+    for (const auto& b : bs) t.push_back(b.time_s);
+    return t;
+  };
+  EXPECT_EQ(times(after_gap[0].rx_beacons), (std::vector<double>{0.1, 0.2}));  // at 0.1 too: the frame after it
+  EXPECT_EQ(times(after_gap[0].tx_beacons), (std::vector<double>{0.15, 0.25}));
+  // As recorded: the yaw and the odometry a window splits the step with.
+  const MatchedSample::Beacon& b = after_gap[0].tx_beacons[1];
+  EXPECT_NEAR(angle_diff(b.yaw, heading_deg_to_yaw(2.5)), 0.0, kYawTolerance);
+  EXPECT_EQ(b.segment, after_gap[0].tx_segment);
+  const Eigen::Vector2d at_015 = Pose2{Eigen::Vector2d::Zero(), heading_deg_to_yaw(0.0)}.to_world({0.5, 0.0});
+  const Eigen::Vector2d at_025 = at_015 + Pose2{Eigen::Vector2d::Zero(), heading_deg_to_yaw(1.5)}.to_world({0.5, 0.0});
+  EXPECT_NEAR((b.odometry - at_025).norm(), 0.0, kOdometryTolerance);
+}
+
 TEST(FrameMatcher, AccumulatesTheDeclaredOdometryVarianceAlongTheChain) {
   Fixture f;
   f.matcher.add_beacon(beacon(kEgo, 0.0, 0.0, {0.0, 0.0}, -1.0));

@@ -181,6 +181,79 @@ TEST(WindowPoseEstimator, AtHighwaySpeedWithCompassWhiteNoiseTheWindowErrorIsCon
   }
 }
 
+// A car with tail lights and headlights (1 W at 30 deg, 2 W at 20 deg, at the corners) and a
+// receiver at each end: one photodiode, or three faces at -35, 0, +35 deg about each axis (the
+// demo's fleets).
+VehicleConfig car_with_lights_and_receivers(std::uint32_t id, bool multiface) {
+  VehicleConfig v;
+  v.station_id = id;
+  const double tail = Emitter::lambertian_order_from_half_angle(deg_to_rad(30.0));
+  const double head = Emitter::lambertian_order_from_half_angle(deg_to_rad(20.0));
+  v.emitters = {{0, Emitter{1.0, tail}, {-2.25, -0.7}, kPi},
+                {1, Emitter{1.0, tail}, {-2.25, 0.7}, kPi},
+                {2, Emitter{2.0, head}, {2.25, -0.7}, 0.0},
+                {3, Emitter{2.0, head}, {2.25, 0.7}, 0.0}};
+  const Detector pd = v2vlp::testing::default_photodiode();
+  const double face = deg_to_rad(35.0);
+  if (multiface)
+    v.detectors = {{0, pd, {2.25, 0.0}, -face}, {1, pd, {2.25, 0.0}, 0.0},       {2, pd, {2.25, 0.0}, face},
+                   {3, pd, {-2.25, 0.0}, kPi - face}, {4, pd, {-2.25, 0.0}, kPi}, {5, pd, {-2.25, 0.0}, -kPi + face}};
+  else
+    v.detectors = {{0, pd, {2.25, 0.0}, 0.0}, {1, pd, {-2.25, 0.0}, kPi}};
+  return v;
+}
+
+// Two cars meeting in opposite lanes: the ego's front receiver sees the other's headlights, then
+// nothing while they pass side by side (a few tenths of a second), then its rear receiver sees
+// the tail lights. The odometry across that gap spans several beacon intervals, each turned into
+// world axes by its own compass reading; split at the beacons (MatchedSample::tx_beacons), each
+// part goes back into its own beacon's frame. Turned back as one step by the yaw interpolated at
+// its start, the gap's steps kept the white noise of every reading in it, unmodelled: the first
+// windows after the gap then measured a mean NEES of 24 (one photodiode) and 62 (three faces);
+// split, 1.8 and 1.8.
+// One pose per scene, the first behind the ego within 10 m, whose window holds the gap: the
+// band and its reasoning as in the tests above, over 60 independent scenes.
+TEST(WindowPoseEstimator, AfterTheLightGapOfMeetingAnOncomingCarTheWindowErrorIsConsistentWithItsReportedCovariance) {
+  constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
+  const double compass = deg_to_rad(0.5);
+  const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  for (const bool multiface : {false, true}) {
+    Rng rng(multiface ? 277 : 278);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double sum = 0.0;
+    int n = 0;
+    for (int scene = 0; scene < 60; ++scene) {
+      Vehicle ego, other;
+      ego.config = car_with_lights_and_receivers(1, multiface);
+      other.config = car_with_lights_and_receivers(2, multiface);
+      ego.motion.yaw0 = -kPi + 2.0 * kPi * u(rng);
+      ego.motion.speed = 8.0 + 6.0 * u(rng);
+      // 25-35 m ahead in the lane to the left (2.8-3.6 m), coming the other way at 8-14 m/s.
+      other.motion.p0 = Pose2{Eigen::Vector2d::Zero(), ego.motion.yaw0}.to_world(
+          Eigen::Vector2d(25.0 + 10.0 * u(rng), 2.8 + 0.8 * u(rng)));
+      other.motion.yaw0 = wrap_pi(ego.motion.yaw0 + kPi);
+      other.motion.speed = 8.0 + 6.0 * u(rng);
+      WindowPoseEstimatorOptions o;
+      o.snapshot = false;
+      WindowPoseEstimator est(ego.config, o);
+      const Stream r = run(ego, {other}, 4.0, est, &rng, &noise, compass, compass);
+      for (const auto& p : only(r.poses, "window")) {
+        const RelativeState t = truth(ego, other, p.time_s);
+        if (p.status != "ok" || t.position.x() >= 0.0 || t.position.norm() > 10.0) continue;
+        const Eigen::Vector2d e = p.position_body - t.position;
+        sum += e.dot(p.covariance->ldlt().solve(e));
+        ++n;
+        break;
+      }
+    }
+    ASSERT_GE(n, 50) << (multiface ? "multiface" : "single");
+    const double mean = sum / n;
+    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
+    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
+    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+  }
+}
+
 // A queue: a multi-face receiver 3 m behind a car, both creeping at 1 m/s, every beacon's
 // displacement off by the odometry noise (1 mm per axis per beacon). The receiver resolves
 // the odometry's random walk; when the beacons declare their displacement noise the window models

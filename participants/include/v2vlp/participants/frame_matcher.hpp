@@ -86,6 +86,22 @@ struct MatchedSample {
   double tx_odometry_frame_time_s = std::numeric_limits<double>::quiet_NaN();
   double rx_odometry_frame_time_s = std::numeric_limits<double>::quiet_NaN();
   double tx_odometry_frame_yaw = 0.0, rx_odometry_frame_yaw = 0.0;
+  // Each vehicle's beacons (oldest first) at or after beacons_since_s and before time_s, where
+  // beacons_since_s is the time of the previous sample of this neighbour the matcher completed
+  // (NaN: none, and both lists are empty). Where the light had a gap, the odometry between two
+  // samples spans several beacon intervals, each turned into world axes by its own compass
+  // reading: with these, a window splits such a step at the beacons and turns each part back
+  // into its own beacon's frame (as *_odometry_frame_* do inside one interval). Empty for every
+  // sample but the first of its time, and for most of those: only a beacon since the previous
+  // instant fills them.
+  struct Beacon {
+    double time_s, yaw;
+    Eigen::Vector2d odometry;
+    std::uint64_t segment;
+    double variance;
+  };
+  double beacons_since_s = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Beacon> tx_beacons, rx_beacons;
   MountedEmitter emitter;    // from the neighbour's latest beacon
   MountedDetector detector;  // from the ego configuration
 };
@@ -255,6 +271,7 @@ class FrameMatcher {
   std::map<std::uint32_t, Station> stations_;
   std::map<std::uint32_t, double> last_beacon_time_;  // of the stations held (bounded memory)
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> last_sample_time_;  // (detector, tx, led)
+  std::map<std::uint32_t, double> last_matched_time_;  // per neighbour: MatchedSample::beacons_since_s
   std::deque<PhotodiodeData> pending_;
   std::uint64_t next_segment_ = 1;
   double newest_beacon_time_ = -1e300;

@@ -172,17 +172,21 @@ class WindowPoseEstimator final : public PoseEstimator {
     Eigen::Vector2d rx_odometry, tx_odometry;
     std::uint64_t rx_segment, tx_segment;
     double rx_odometry_variance, tx_odometry_variance;
-    std::vector<RssObservation> readings;
+    std::vector<RssObservation> readings;  // none at a bridge instant (append_bridged)
     // Each vehicle's displacement since the previous instant: its pseudo-beacon's, formed once
     // (every window update that holds the instant asks for it). In the previous instant's body
     // frame (*_step), and in the body frame of the beacon whose compass turned it into world
-    // axes, at *_frame_time_s (MatchedSample; NaN: none), which the window takes when that beacon
-    // lies inside it (LocalTrajectory::BeaconSample::displacement_frame_time_s).
+    // axes, at *_frame_time_s (NaN: none), which the window takes when that beacon lies inside
+    // it (LocalTrajectory::BeaconSample::displacement_frame_time_s).
     Eigen::Vector2d rx_step = Eigen::Vector2d::Zero(), tx_step = Eigen::Vector2d::Zero();
     Eigen::Vector2d rx_framed_step = Eigen::Vector2d::Zero(), tx_framed_step = Eigen::Vector2d::Zero();
     double rx_frame_time_s = std::numeric_limits<double>::quiet_NaN();
     double tx_frame_time_s = std::numeric_limits<double>::quiet_NaN();
   };
+  struct Neighbour;
+  // Appends the instant of a new sample after the neighbour's last one, with bridge instants at
+  // the beacons between them (MatchedSample::tx_beacons), and each one's steps.
+  void append_bridged(Neighbour& n, const MatchedSample& s, Instant next);
   struct Previous {
     double time_s;
     RelativeState state;
