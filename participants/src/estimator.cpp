@@ -283,6 +283,8 @@ std::vector<RelativePoseEstimate> TwoSampleEstimator::add(const MatchedSample& s
 
   // The new sample as it will be kept: both passes over the history compare against it.
   PastSample now{s2, link_vector(s2), led_yaw(s2), pd_yaw(s2)};
+  now.sample.tx_beacons.clear();  // the window's (the history keeps a copy of every sample)
+  now.sample.rx_beacons.clear();
   now.sequence = link.next_sequence++;
   now.led_unwrapped = history.empty() ? now.led_yaw : history.back().led_unwrapped + angle_diff(history.back().led_yaw, now.led_yaw);
   now.pd_unwrapped = history.empty() ? now.pd_yaw : history.back().pd_unwrapped + angle_diff(history.back().pd_yaw, now.pd_yaw);

@@ -189,7 +189,7 @@ void WindowPoseEstimator::append_bridged(Neighbour& n, const MatchedSample& s, I
   // inside one interval of either vehicle. Without the beacons (the previous instant is not the
   // matcher's previous sample of this neighbour, or a chain restarted) a step keeps the
   // previous instant's frame alone.
-  const Instant p = n.instants.back();
+  const Instant& p = n.instants.back();  // a deque's push_back keeps references to its elements
   const bool lists = s.beacons_since_s <= p.time_s + kTimeEpsilon && p.rx_segment == s.rx_segment &&
                      p.tx_segment == s.tx_segment && s.rx_segment != 0 && s.tx_segment != 0;
   static const std::vector<MatchedSample::Beacon> kNone;
