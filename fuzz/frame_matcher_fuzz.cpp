@@ -117,6 +117,16 @@ void check_matched(const MatchedSample& m) {
   V2VLP_FUZZ_CHECK(std::isfinite(m.emitter.emitter.lambertian_order) && m.emitter.emitter.lambertian_order > 0.0);
   V2VLP_FUZZ_CHECK(m.emitter.mount.allFinite() && std::isfinite(m.emitter.boresight_rad));
   V2VLP_FUZZ_CHECK(m.rx_station_id == kEgo && m.tx_station_id != kEgo);
+  // The beacons since the neighbour's previous sample: in time order inside [since, time_s).
+  V2VLP_FUZZ_CHECK(!std::isnan(m.beacons_since_s) || (m.tx_beacons.empty() && m.rx_beacons.empty()));
+  for (const auto* beacons : {&m.tx_beacons, &m.rx_beacons}) {
+    double previous = m.beacons_since_s;
+    for (const auto& b : *beacons) {
+      V2VLP_FUZZ_CHECK(b.time_s >= previous && b.time_s < m.time_s);
+      V2VLP_FUZZ_CHECK(std::isfinite(b.yaw) && b.odometry.allFinite() && std::isfinite(b.variance));
+      previous = b.time_s;
+    }
+  }
 }
 
 void check_pose(const RelativePoseEstimate& p) {

@@ -190,8 +190,20 @@ void WindowPoseEstimator::append_bridged(Neighbour& n, const MatchedSample& s, I
   // matcher's previous sample of this neighbour, or a chain restarted) a step keeps the
   // previous instant's frame alone.
   const Instant& p = n.instants.back();  // a deque's push_back keeps references to its elements
+  // The matcher's lists as it forms them: finite, in time order, inside [beacons_since_s, s).
+  const auto well_formed = [&](const std::vector<MatchedSample::Beacon>& beacons) {
+    double previous = s.beacons_since_s - kTimeEpsilon;
+    for (const auto& x : beacons) {
+      if (!(x.time_s >= previous && x.time_s < s.time_s && std::isfinite(x.yaw) && x.odometry.allFinite() &&
+            x.variance >= 0.0 && std::isfinite(x.variance)))
+        return false;
+      previous = x.time_s + kTimeEpsilon;
+    }
+    return true;
+  };
   const bool lists = s.beacons_since_s <= p.time_s + kTimeEpsilon && p.rx_segment == s.rx_segment &&
-                     p.tx_segment == s.tx_segment && s.rx_segment != 0 && s.tx_segment != 0;
+                     p.tx_segment == s.tx_segment && s.rx_segment != 0 && s.tx_segment != 0 &&
+                     well_formed(s.rx_beacons) && well_formed(s.tx_beacons);
   static const std::vector<MatchedSample::Beacon> kNone;
   const std::vector<MatchedSample::Beacon>& rx_beacons = lists ? s.rx_beacons : kNone;
   const std::vector<MatchedSample::Beacon>& tx_beacons = lists ? s.tx_beacons : kNone;

@@ -570,6 +570,51 @@ TEST(WindowPoseEstimator, PublishesAtMostOnceEveryUpdatePeriodPerNeighbourAndMet
   }
 }
 
+// The beacon lists come from the matcher; a caller of the estimator that fills them badly (out
+// of order, outside [beacons_since_s, time_s), non-finite) gets the steps without bridges, as
+// if it had sent none: the same poses as a stream with the lists cleared.
+TEST(WindowPoseEstimator, IgnoresMalformedBeaconListsAsIfThereWereNone) {
+  Rng rng(12);
+  auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+  v2vlp::test::DriveNoise noise;
+  noise.compass_white = deg_to_rad(0.5);
+  const auto events = v2vlp::test::drive_events(ego, {leader}, 2.0, noise, &rng);
+  const auto poses = [&](const std::function<void(MatchedSample&)>& edit) {
+    FrameMatcher matcher(ego.config, {}, {});
+    WindowPoseEstimator est(ego.config);
+    std::vector<RelativePoseEstimate> out;
+    for (const auto& e : events)
+      for (auto m : e.beacon ? matcher.add_beacon(e.b) : matcher.add_sample(e.p)) {
+        edit(m);
+        for (auto& p : est.add(m)) out.push_back(std::move(p));
+      }
+    return out;
+  };
+  const auto none = poses([](MatchedSample& m) {
+    m.beacons_since_s = std::numeric_limits<double>::quiet_NaN();
+    m.tx_beacons.clear();
+    m.rx_beacons.clear();
+  });
+  int edited = 0;
+  const auto malformed = poses([&](MatchedSample& m) {
+    if (m.tx_beacons.empty() && m.rx_beacons.empty()) return;
+    ++edited;
+    auto& list = m.tx_beacons.empty() ? m.rx_beacons : m.tx_beacons;
+    switch (edited % 3) {
+      case 0: list.push_back(list.front()); break;  // out of order
+      case 1: list.back().time_s = m.time_s; break;  // not before the sample
+      default: list.front().yaw = std::numeric_limits<double>::quiet_NaN();
+    }
+  });
+  ASSERT_GT(edited, 20);
+  ASSERT_EQ(malformed.size(), none.size());
+  ASSERT_GT(none.size(), 10u);
+  for (std::size_t i = 0; i < none.size(); ++i) {
+    EXPECT_EQ(malformed[i].time_s, none[i].time_s) << i;
+    EXPECT_EQ(malformed[i].position_body, none[i].position_body) << i;
+  }
+}
+
 TEST(WindowPoseEstimator, CountsNonFiniteAndStaleSamplesWithoutPublishing) {
   const VehicleConfig ego = v2vlp::testing::car_with_front_receiver(1, true);
   const VehicleConfig nb = v2vlp::testing::car_with_tail_lights(2);
