@@ -94,6 +94,35 @@ TEST(WindowPoseEstimator, NoiselessMovingVehiclesGiveWindowPosesAtTheTruthWithin
   EXPECT_LE(ambiguous, total / 20);
 }
 
+// Normalised errors squared of window poses against the truth, over scenes: their mean and the
+// band it must fall in (the NEES tests below; their comments give the band's reasoning).
+struct Nees {
+  double sum = 0.0;
+  int n = 0;
+  void add(const RelativePoseEstimate& p, const RelativeState& truth) {
+    const Eigen::Vector2d e = p.position_body - truth.position;
+    sum += e.dot(p.covariance->ldlt().solve(e));
+    ++n;
+  }
+  // One ok window pose per non-overlapping second of a run, from 1 s on: independent samples.
+  void add_one_per_second(const Stream& r, const Vehicle& ego, const Vehicle& other) {
+    double next = 1.0;
+    for (const auto& p : only(r.poses, "window")) {
+      if (p.status != "ok" || p.time_s < next - 1e-9) continue;
+      next = p.time_s + 1.0;
+      add(p, truth(ego, other, p.time_s));
+    }
+  }
+  void expect_mean_within(double low, double high, int min_samples, bool multiface) const {
+    const char* fleet = multiface ? "multiface" : "single";
+    ASSERT_GE(n, min_samples) << fleet;
+    const double mean = sum / n;
+    ::testing::Test::RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
+    EXPECT_GE(mean, low) << n << " windows, " << fleet;
+    EXPECT_LE(mean, high) << n << " windows, " << fleet;
+  }
+};
+
 TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsReportedCovariance) {
   // Normalised error squared e^T C^-1 e of the 2x2 position covariance: chi-square with 2 dof,
   // mean 2, when the covariance is right. One pose per scene and per non-overlapping window keeps
@@ -109,28 +138,15 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
   const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
   for (const bool multiface : {false, true}) {
     Rng rng(multiface ? 77 : 78);
-    double sum = 0.0;
-    int n = 0;
+    Nees nees;
     for (int scene = 0; scene < 60; ++scene) {
       auto [ego, leader] = random_pair(rng, multiface);
       WindowPoseEstimatorOptions o;
       o.snapshot = false;
       WindowPoseEstimator est(ego.config, o);
-      const Stream r = run(ego, {leader}, 3.05, est, &rng, &noise, kCompassWhite, kCompassBias);
-      double next = 1.0;
-      for (const auto& p : only(r.poses, "window")) {
-        if (p.status != "ok" || p.time_s < next - 1e-9) continue;
-        next = p.time_s + 1.0;
-        const Eigen::Vector2d e = p.position_body - truth(ego, leader, p.time_s).position;
-        sum += e.dot(p.covariance->ldlt().solve(e));
-        ++n;
-      }
+      nees.add_one_per_second(run(ego, {leader}, 3.05, est, &rng, &noise, kCompassWhite, kCompassBias), ego, leader);
     }
-    ASSERT_GE(n, 100) << (multiface ? "multiface" : "single");
-    const double mean = sum / n;
-    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
-    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
-    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+    nees.expect_mean_within(kNeesLow, kNeesHigh, 100, multiface);
   }
 }
 
@@ -153,8 +169,7 @@ TEST(WindowPoseEstimator, AtHighwaySpeedWithCompassWhiteNoiseTheWindowErrorIsCon
   for (const bool multiface : {false, true}) {
     Rng rng(multiface ? 177 : 178);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    double sum = 0.0;
-    int n = 0;
+    Nees nees;
     for (int scene = 0; scene < 50; ++scene) {
       auto ego = random_pair(rng, multiface).first;
       ego.motion.speed = 25.0 + 10.0 * u(rng);
@@ -163,21 +178,9 @@ TEST(WindowPoseEstimator, AtHighwaySpeedWithCompassWhiteNoiseTheWindowErrorIsCon
       WindowPoseEstimatorOptions o;
       o.snapshot = false;
       WindowPoseEstimator est(ego.config, o);
-      const Stream r = run(ego, {other}, 3.05, est, &rng, &noise, compass, compass);
-      double next = 1.0;
-      for (const auto& p : only(r.poses, "window")) {
-        if (p.status != "ok" || p.time_s < next - 1e-9) continue;
-        next = p.time_s + 1.0;
-        const Eigen::Vector2d e = p.position_body - truth(ego, other, p.time_s).position;
-        sum += e.dot(p.covariance->ldlt().solve(e));
-        ++n;
-      }
+      nees.add_one_per_second(run(ego, {other}, 3.05, est, &rng, &noise, compass, compass), ego, other);
     }
-    ASSERT_GE(n, 100) << (multiface ? "multiface" : "single");
-    const double mean = sum / n;
-    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
-    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
-    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+    nees.expect_mean_within(kNeesLow, kNeesHigh, 100, multiface);
   }
 }
 
@@ -220,8 +223,7 @@ TEST(WindowPoseEstimator, AfterTheLightGapOfMeetingAnOncomingCarTheWindowErrorIs
   for (const bool multiface : {false, true}) {
     Rng rng(multiface ? 277 : 278);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    double sum = 0.0;
-    int n = 0;
+    Nees nees;
     for (int scene = 0; scene < 60; ++scene) {
       Vehicle ego, other;
       ego.config = car_with_lights_and_receivers(1, multiface);
@@ -240,17 +242,11 @@ TEST(WindowPoseEstimator, AfterTheLightGapOfMeetingAnOncomingCarTheWindowErrorIs
       for (const auto& p : only(r.poses, "window")) {
         const RelativeState t = truth(ego, other, p.time_s);
         if (p.status != "ok" || t.position.x() >= 0.0 || t.position.norm() > 10.0) continue;
-        const Eigen::Vector2d e = p.position_body - t.position;
-        sum += e.dot(p.covariance->ldlt().solve(e));
-        ++n;
+        nees.add(p, t);
         break;
       }
     }
-    ASSERT_GE(n, 50) << (multiface ? "multiface" : "single");
-    const double mean = sum / n;
-    RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
-    EXPECT_GE(mean, kNeesLow) << n << " windows, " << (multiface ? "multiface" : "single");
-    EXPECT_LE(mean, kNeesHigh) << n << " windows, " << (multiface ? "multiface" : "single");
+    nees.expect_mean_within(kNeesLow, kNeesHigh, 50, multiface);
   }
 }
 
