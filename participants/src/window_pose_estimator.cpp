@@ -187,8 +187,9 @@ void WindowPoseEstimator::append_bridged(Neighbour& n, const MatchedSample& s, I
   // light, or beacons between the samples' times) is split at them: bridge instants without
   // readings at each vehicle's beacons in between (MatchedSample::tx_beacons), every part then
   // inside one interval of either vehicle. Without the beacons (the previous instant is not the
-  // matcher's previous sample of this neighbour, or a chain restarted) a step keeps the
-  // previous instant's frame alone.
+  // matcher's previous sample of this neighbour, or a chain restarted) a step inside one interval
+  // is still framed by the sample's own beacon; one across beacons keeps the previous instant's
+  // frame alone.
   const Instant& p = n.instants.back();  // a deque's push_back keeps references to its elements
   // The matcher's lists as it forms them: finite, in time order, inside [beacons_since_s, s).
   const auto well_formed = [&](const std::vector<MatchedSample::Beacon>& beacons) {
