@@ -45,6 +45,9 @@ struct Vehicle {
   VehicleConfig config;
   Motion motion;
   double visible_until_s = 1e300;  // its light stops reaching the ego after this time
+  // Its beacons at this offset plus whole beacon periods: its clock's phase against the
+  // photodiode samples' (0: a beacon at every fifth sample of 100 Hz, as the bridge sends them).
+  double beacon_offset_s = 0.0;
 };
 
 // What the sensors add to the model: all off by default (exact beacons, noiseless readings).
@@ -73,7 +76,7 @@ inline std::vector<DriveEvent> drive_events(const Vehicle& ego, const std::vecto
   auto add_beacons = [&](const Vehicle& v) {
     Scene s;
     s.t_ref = duration_s;
-    s.window_s = duration_s;
+    s.window_s = duration_s - v.beacon_offset_s;
     s.beacon_period = noise.beacon_period_s;
     std::optional<CompassNoise> compass;
     if (rng && (noise.compass_white > 0.0 || noise.compass_bias_sigma > 0.0))

@@ -11,6 +11,7 @@
 #include <map>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 #include "../../localization/tests/window_sim.hpp"
 #include "drive.hpp"
@@ -113,13 +114,13 @@ struct Nees {
       add(p, truth(ego, other, p.time_s));
     }
   }
-  void expect_mean_within(double low, double high, int min_samples, bool multiface) const {
-    const char* fleet = multiface ? "multiface" : "single";
-    ASSERT_GE(n, min_samples) << fleet;
+  // `what` names the case (the fleet...) in the failure and in the test's mean_nees_* property.
+  void expect_mean_within(double low, double high, int min_samples, const std::string& what) const {
+    ASSERT_GE(n, min_samples) << what;
     const double mean = sum / n;
-    ::testing::Test::RecordProperty(multiface ? "mean_nees_multiface" : "mean_nees_single", std::to_string(mean));
-    EXPECT_GE(mean, low) << n << " windows, " << fleet;
-    EXPECT_LE(mean, high) << n << " windows, " << fleet;
+    ::testing::Test::RecordProperty("mean_nees_" + what, std::to_string(mean));
+    EXPECT_GE(mean, low) << n << " windows, " << what;
+    EXPECT_LE(mean, high) << n << " windows, " << what;
   }
 };
 
@@ -146,7 +147,7 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
       WindowPoseEstimator est(ego.config, o);
       nees.add_one_per_second(run(ego, {leader}, 3.05, est, &rng, &noise, kCompassWhite, kCompassBias), ego, leader);
     }
-    nees.expect_mean_within(kNeesLow, kNeesHigh, 100, multiface);
+    nees.expect_mean_within(kNeesLow, kNeesHigh, 100, multiface ? "multiface" : "single");
   }
 }
 
@@ -161,26 +162,38 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
 // independence of the samples as in the test above; 0.5 deg of white noise and of bias. The car
 // is 6.5-12 m ahead (its tail lights 2-7.5 m ahead of the ego's nose): nearer, the light reaches
 // the side faces so steeply that a few fits take the mirror basin, metres off, whose NEES says
-// nothing of the covariance.
+// nothing of the covariance. With the vehicles' beacon clocks out of phase with the samples' (as
+// on real vehicles), where the samples fall between beacons: 4.5 without the frames, 2.1 with
+// them. Every fifth step then crosses a beacon and is split there (the bridge instants of the
+// oncoming-car test below); unsplit, that one step keeps the old noise, which here shows little
+// (2.05).
 TEST(WindowPoseEstimator, AtHighwaySpeedWithCompassWhiteNoiseTheWindowErrorIsConsistentWithItsReportedCovariance) {
   constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
   const double compass = deg_to_rad(0.5);
   const ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
-  for (const bool multiface : {false, true}) {
-    Rng rng(multiface ? 177 : 178);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    Nees nees;
-    for (int scene = 0; scene < 50; ++scene) {
-      auto ego = random_pair(rng, multiface).first;
-      ego.motion.speed = 25.0 + 10.0 * u(rng);
-      ego.motion.yaw_rate = -0.01 + 0.02 * u(rng);
-      const Vehicle other = v2vlp::test::next_lane(ego, 2, 6.5 + 5.5 * u(rng));
-      WindowPoseEstimatorOptions o;
-      o.snapshot = false;
-      WindowPoseEstimator est(ego.config, o);
-      nees.add_one_per_second(run(ego, {other}, 3.05, est, &rng, &noise, compass, compass), ego, other);
+  for (const bool in_phase : {true, false}) {
+    for (const bool multiface : {false, true}) {
+      SCOPED_TRACE(in_phase ? "beacons in phase with the samples" : "beacon clocks out of phase");
+      Rng rng((multiface ? 177 : 178) + (in_phase ? 0 : 10));
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      Nees nees;
+      for (int scene = 0; scene < 50; ++scene) {
+        auto ego = random_pair(rng, multiface).first;
+        ego.motion.speed = 25.0 + 10.0 * u(rng);
+        ego.motion.yaw_rate = -0.01 + 0.02 * u(rng);
+        Vehicle other = v2vlp::test::next_lane(ego, 2, 6.5 + 5.5 * u(rng));
+        if (!in_phase) {
+          ego.beacon_offset_s = 0.013;
+          other.beacon_offset_s = 0.031;
+        }
+        WindowPoseEstimatorOptions o;
+        o.snapshot = false;
+        WindowPoseEstimator est(ego.config, o);
+        nees.add_one_per_second(run(ego, {other}, 3.05, est, &rng, &noise, compass, compass), ego, other);
+      }
+      nees.expect_mean_within(kNeesLow, kNeesHigh, 100,
+                              std::string(multiface ? "multiface" : "single") + (in_phase ? "" : "_out_of_phase"));
     }
-    nees.expect_mean_within(kNeesLow, kNeesHigh, 100, multiface);
   }
 }
 
@@ -246,7 +259,7 @@ TEST(WindowPoseEstimator, AfterTheLightGapOfMeetingAnOncomingCarTheWindowErrorIs
         break;
       }
     }
-    nees.expect_mean_within(kNeesLow, kNeesHigh, 50, multiface);
+    nees.expect_mean_within(kNeesLow, kNeesHigh, 50, multiface ? "multiface" : "single");
   }
 }
 
@@ -571,10 +584,11 @@ TEST(WindowPoseEstimator, PublishesAtMostOnceEveryUpdatePeriodPerNeighbourAndMet
 // if it had sent none: the same poses as a stream with the lists cleared.
 TEST(WindowPoseEstimator, IgnoresMalformedBeaconListsAsIfThereWereNone) {
   Rng rng(12);
-  auto [ego, leader] = random_pair(rng, /*multiface=*/true);
+  const auto pair = random_pair(rng, /*multiface=*/true);
+  const Vehicle& ego = pair.first;  // not a structured binding: the lambda below captures it
   v2vlp::test::DriveNoise noise;
   noise.compass_white = deg_to_rad(0.5);
-  const auto events = v2vlp::test::drive_events(ego, {leader}, 2.0, noise, &rng);
+  const auto events = v2vlp::test::drive_events(ego, {pair.second}, 2.0, noise, &rng);
   const auto poses = [&](const std::function<void(MatchedSample&)>& edit) {
     FrameMatcher matcher(ego.config, {}, {});
     WindowPoseEstimator est(ego.config);
