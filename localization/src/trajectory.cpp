@@ -116,12 +116,11 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
     Segment& seg = segments_[i];
     seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
     half_angle(seg.dpsi, &seg.half_sin, &seg.half_cos);
+    // The displacement's frame: the segment's start, or the time it names.
     const BeaconSample& next = beacons[i + 1];
-    const Eigen::Vector2d& d = next.displacement;
-    if (std::isnan(next.displacement_frame_time_s)) {
-      turn_times_[i + 1] = times_[i];
-      positions_[i + 1] = positions_[i] + Eigen::Vector2d(c * d.x() - sn * d.y(), sn * d.x() + c * d.y());
-    } else {
+    double rc = c, rs = sn;
+    turn_times_[i + 1] = times_[i];
+    if (!std::isnan(next.displacement_frame_time_s)) {
       turn_times_[i + 1] = next.displacement_frame_time_s;
       if (!(next.displacement_frame_time_s == frame_t)) {
         frame_t = next.displacement_frame_time_s;
@@ -129,9 +128,11 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
         frame_c = std::cos(a);
         frame_s = std::sin(a);
       }
-      positions_[i + 1] =
-          positions_[i] + Eigen::Vector2d(frame_c * d.x() - frame_s * d.y(), frame_s * d.x() + frame_c * d.y());
+      rc = frame_c;
+      rs = frame_s;
     }
+    const Eigen::Vector2d& d = next.displacement;
+    positions_[i + 1] = positions_[i] + Eigen::Vector2d(rc * d.x() - rs * d.y(), rs * d.x() + rc * d.y());
     const double cd = 1.0 - 2.0 * seg.half_sin * seg.half_sin, sd = 2.0 * seg.half_sin * seg.half_cos;
     const double c_next = c * cd - sn * sd;
     sn = sn * cd + c * sd;

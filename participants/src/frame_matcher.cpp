@@ -483,7 +483,7 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
     out.odometry = Eigen::Vector2d::Zero();
     out.segment = 0;
     out.variance = 0.0;
-    out.frame_time_s = std::numeric_limits<double>::quiet_NaN();
+    out.frame_time_s = kNoFrame;
     out.frame_yaw = out.yaw;
   }
   return Lookup::ok;

@@ -337,6 +337,14 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   auto beacons_from = [&](std::size_t from, std::vector<BeaconSample>* ego_b, std::vector<BeaconSample>* nb_b) {
     ego_b->clear();
     nb_b->clear();
+    // A step goes in its beacon's frame when that beacon lies inside the window, where the
+    // smoothing polynomial knows the heading: before it, an extrapolated heading would turn it.
+    const double start = n.instants[from].time_s - kTimeEpsilon;
+    const auto set = [&](BeaconSample* b, const Eigen::Vector2d& step, const Eigen::Vector2d& framed, double t) {
+      const bool inside = t >= start;  // false for NaN
+      b->displacement = inside ? framed : step;
+      if (inside) b->displacement_frame_time_s = t;
+    };
     for (std::size_t k = from; k < n.instants.size(); ++k) {
       const Instant& i = n.instants[k];
       BeaconSample eb, nb;
@@ -344,14 +352,6 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
       eb.yaw = i.rx_yaw;
       nb.yaw = i.tx_yaw;
       if (k > from) {
-        // In its beacon's frame when that beacon lies inside the window, where the smoothing
-        // polynomial knows the heading: before it, an extrapolated heading would turn the step.
-        const double start = n.instants[from].time_s - kTimeEpsilon;
-        const auto set = [&](BeaconSample* b, const Eigen::Vector2d& step, const Eigen::Vector2d& framed, double t) {
-          const bool inside = t >= start;  // false for NaN
-          b->displacement = inside ? framed : step;
-          if (inside) b->displacement_frame_time_s = t;
-        };
         set(&eb, i.rx_step, i.rx_framed_step, i.rx_frame_time_s);
         set(&nb, i.tx_step, i.tx_framed_step, i.tx_frame_time_s);
       }
