@@ -1442,13 +1442,29 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     return (a.head<2>() - b.head<2>()).norm() < 1e-3 && std::abs(wrap_pi(a[2] - b[2])) < 1e-4;
   };
   // The pose by LM from every start (the nuisance states at zero); starts that reach the same
-  // pose are merged before the costlier fit of the nuisance states.
+  // pose are merged before the costlier fit of the nuisance states. A start whose iterate comes
+  // within one standard deviation of a pose minimum already found (in that minimum's pose-only
+  // information) is in its basin: it stops there. Without that, a far neighbour's fan took all
+  // eight starts down one flat valley to eight points centimetres apart (a fraction of a sigma),
+  // and refined each with the nuisance states: in the urban replay 7 of 8 pose fits of most cold
+  // starts, and their refinements, repeated the first.
   struct PoseMinimum {
     StateVec x;
     double cost;
     bool converged;
+    bool basin = false;    // an LM minimum, with its information (a given start as it is: not)
+    Eigen::Matrix3d info = Eigen::Matrix3d::Zero();  // pose-only J^T J (robust rows and the heading prior) at x
   };
   std::vector<PoseMinimum> poses;
+  const auto in_a_basin = [&](const Eigen::VectorXd& pose) {
+    return std::any_of(poses.begin(), poses.end(), [&](const PoseMinimum& m) {
+      if (!m.basin) return false;
+      Eigen::Vector3d d = pose - m.x.head<3>();
+      d[2] = wrap_pi(d[2]);
+      return d.dot(m.info * d) < 1.0;
+    });
+  };
+  Eigen::MatrixXd pose_jacobian;
   for (const auto& s : starts) {
     PoseFunctor f(prep, options_.huber_threshold);
     Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
@@ -1459,22 +1475,39 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
     Eigen::VectorXd pose(3);
     pose << s.position.x(), s.position.y(), s.heading;
-    const auto status = lm.minimize(pose);
+    // Eigen's minimize(), one step at a time.
+    auto status = lm.minimizeInit(pose);
+    bool merged = false;
+    if (status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters) {
+      do {
+        status = lm.minimizeOneStep(pose);
+        merged = status == Eigen::LevenbergMarquardtSpace::Running && in_a_basin(pose);
+      } while (status == Eigen::LevenbergMarquardtSpace::Running && !merged);
+    }
     res.evaluations += static_cast<int>(lm.nfev());
-    if (!pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) continue;
-    StateVec x = StateVec::Zero(dim);
-    x.head<3>() = pose;
-    const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
-                           status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
     const double cost = lm.fnorm();
-    const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
-    if (same == poses.end()) poses.push_back({x, cost, converged});
-    else if (cost < same->cost) *same = {x, cost, converged || same->converged};
     // A given start (a tracker's carried estimate) is also refined as it is: the pose-only fit
     // takes the noisy heading polynomials as exact and can drag the pose along the valley of
     // lateral offset against heading into the basin of another full-state minimum (2 % of the
     // draws of WindowCompassNoise's queue without this).
-    if (given_starts && dim > 3) poses.push_back({state_vector(s, dim), cost, true});
+    const auto as_given = [&] {
+      if (given_starts && dim > 3) poses.push_back({state_vector(s, dim), cost, true});
+    };
+    if (merged || !pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) {
+      as_given();
+      continue;
+    }
+    StateVec x = StateVec::Zero(dim);
+    x.head<3>() = pose;
+    const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
+                           status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
+    pose_jacobian.resize(f.values(), 3);
+    f.df(pose, pose_jacobian);  // the cached rows when LM's last evaluation was its result
+    const Eigen::Matrix3d info = pose_jacobian.transpose() * pose_jacobian;
+    const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
+    if (same == poses.end()) poses.push_back({x, cost, converged, true, info});
+    else if (cost < same->cost) *same = {x, cost, converged || same->converged, true, info};
+    as_given();
   }
   // From here the readings' noise includes the odometry remainder at the minimum at hand.
   for (const auto& pm : poses) {
