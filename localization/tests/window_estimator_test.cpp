@@ -777,9 +777,16 @@ INSTANTIATE_TEST_SUITE_P(Faces, MultifaceSnapshot, ::testing::Values(3, 5));
 
 // ---- Ambiguity and degenerate windows ----
 
-TEST(WindowAmbiguity, MirrorSymmetricTruthIsReportedAsAmbiguousWithBothMinima) {
+// The lateral offset of the neighbour: its mirror lies twice that away. 0.3 m puts the two
+// minima 0.6 m apart, just beyond ambiguity_separation_m (0.5 m), where the search's fan has
+// its starts run into one basin or the other: a start stops early only inside one sigma of a
+// minimum already found, so the second one must still be found.
+class WindowAmbiguity : public ::testing::TestWithParam<double> {};
+
+TEST_P(WindowAmbiguity, MirrorSymmetricTruthIsReportedAsAmbiguousWithBothMinima) {
   // One LED and one photodiode, both on the vehicles' axes, moving straight along the same
   // line: the neighbour at +y and its mirror at -y give identical readings at every sample.
+  const double lateral = GetParam();
   Scene s;
   s.ego.station_id = 1;
   s.ego.detectors.push_back({0, testing::default_photodiode(), Eigen::Vector2d(2.25, 0), 0.0});
@@ -787,7 +794,7 @@ TEST(WindowAmbiguity, MirrorSymmetricTruthIsReportedAsAmbiguousWithBothMinima) {
   s.neighbour.emitters.push_back({0, Emitter{1.0, Emitter::lambertian_order_from_half_angle(deg_to_rad(30))},
                                   Eigen::Vector2d(-2.25, 0), kPi});
   s.ego_motion = Motion{{0, 0}, 0.0, 12.0, 0.0};
-  s.neighbour_motion = Motion{{14.0, 1.5}, 0.0, 10.0, 0.0};  // closing in: the range changes
+  s.neighbour_motion = Motion{{14.0, lateral}, 0.0, 10.0, 0.0};  // closing in: the range changes
   Fit fit(s, s.observations(), 0.0, deg_to_rad(0.5));
   const WindowEstimator est(s.ego, testing::default_noise_night());
   const auto r = est.estimate(fit.problem);
@@ -799,8 +806,10 @@ TEST(WindowAmbiguity, MirrorSymmetricTruthIsReportedAsAmbiguousWithBothMinima) {
   const double e_alt = std::min((r.alternatives[0].position - truth.position).norm(), (r.alternatives[0].position - mirror).norm());
   EXPECT_LE(e_best, kNoiselessWindowTolM);
   EXPECT_LE(e_alt, kNoiselessWindowTolM);
-  EXPECT_GT((r.state.position - r.alternatives[0].position).norm(), 2.0);
+  EXPECT_NEAR((r.state.position - r.alternatives[0].position).norm(), 2.0 * lateral, 2.0 * kNoiselessWindowTolM);
 }
+
+INSTANTIATE_TEST_SUITE_P(LateralOffsets, WindowAmbiguity, ::testing::Values(1.5, 0.3));
 
 TEST(WindowDegenerate, OneReadingIsDegenerate) {
   Scene s;
