@@ -1367,11 +1367,14 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
     // linearly here (by the ratio of consecutive steps, 0.02-0.07), so from the second step on
     // what a step leaves is about step^2 / previous step: a step of 0.022 after one of 0.45
     // leaves ~1e-3, and needs no further linearisation to show it (a third of a typical update's).
-    // Only a step below three times the tolerance is extrapolated so: the chi-square and cost at
-    // its start are then within 1e-3 of the minimum's (they exceed it by the step's square).
+    // Only a step below ten times the tolerance is extrapolated so: even at the slowest contraction
+    // seen (0.07) it leaves under 0.7 of the tolerance. The chi-square and cost at its start exceed
+    // the minimum's by the step's square (up to 0.01), which the linear model's decrease removes
+    // (below). Three times the tolerance took a third linearisation in half of the windows slid
+    // by 0.1 s, for steps of 0.03-0.1 whose next step was below 0.003.
     x += delta;
     const double tol = options_.track_converged_sigmas;
-    converged = step <= tol || (k > 0 && step <= 3.0 * tol && step * step / last_step <= tol);
+    converged = step <= tol || (k > 0 && step <= 10.0 * tol && step * step / last_step <= tol);
     last_step = step;
   }
   if (!converged) return false;
@@ -1381,8 +1384,10 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   if (!(dof > 0.0 && at.chi2 <= dof + options_.track_max_chi2_sigmas * std::sqrt(2.0 * dof))) return false;
   res->state.position = x.head<2>();
   res->state.heading = x[2];
-  res->chi2 = at.chi2;
-  res->cost = at.cost;
+  // At the step's end: less the linear model's decrease over the last step, its square (h delta = -b).
+  const double decrease = last_step * last_step;
+  res->chi2 = std::max(0.0, at.chi2 - decrease);
+  res->cost = at.cost - decrease;
   res->nuisance = nuisance_at(problem, prep, x);
   // The last step factored the information with the prior, unless a row was beyond the Huber threshold.
   if (!report_information(prep, at.information, res, at.robust_rows ? nullptr : &llt)) return false;  // the search reports it
