@@ -160,6 +160,61 @@ using GradRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, Win
 using NormalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, WindowEstimator::Prepared::kMaxDim,
                                 WindowEstimator::Prepared::kMaxDim>;
 
+// Cholesky factor h = L L^T of normal equations (symmetric, at most kMaxDim square), written
+// out: Eigen's LLT of a 15 x 15 matrix of run-time size spends ~10 k instructions in its block
+// expressions, four times these loops. compute() fails (ok() false) at a pivot that is not
+// positive and finite: h is then not (numerically) positive definite. Only the lower triangle of
+// h is read; factor()'s upper triangle is zero.
+class Cholesky {
+ public:
+  bool compute(const NormalMat& h) {
+    const Eigen::Index n = h.rows();
+    l_.setZero(n, n);
+    ok_ = false;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double d = h(j, j);
+      for (Eigen::Index k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
+      if (!(d > 0.0) || !std::isfinite(d)) return false;
+      const double ljj = std::sqrt(d), inv = 1.0 / ljj;
+      l_(j, j) = ljj;
+      for (Eigen::Index i = j + 1; i < n; ++i) {
+        double v = h(i, j);
+        for (Eigen::Index k = 0; k < j; ++k) v -= l_(i, k) * l_(j, k);
+        l_(i, j) = v * inv;
+      }
+    }
+    ok_ = true;
+    return true;
+  }
+  bool ok() const { return ok_; }
+  const NormalMat& factor() const { return l_; }
+  // L^-1 b (forward substitution).
+  StateVec solve_lower(const StateVec& b) const {
+    const Eigen::Index n = l_.rows();
+    StateVec y(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = b[i];
+      for (Eigen::Index k = 0; k < i; ++k) v -= l_(i, k) * y[k];
+      y[i] = v / l_(i, i);
+    }
+    return y;
+  }
+  // h^-1 b = L^-T L^-1 b.
+  StateVec solve(const StateVec& b) const {
+    StateVec x = solve_lower(b);
+    for (Eigen::Index i = l_.rows() - 1; i >= 0; --i) {
+      double v = x[i];
+      for (Eigen::Index k = i + 1; k < l_.rows(); ++k) v -= l_(k, i) * x[k];
+      x[i] = v / l_(i, i);
+    }
+    return x;
+  }
+
+ private:
+  NormalMat l_;
+  bool ok_ = false;
+};
+
 // J^T J of the weighted Jacobian (rows: readings, column-major) as the dot products of its
 // columns, each pair once: with a few columns and a few hundred rows this takes a third of the
 // instructions of Eigen's blocked rank update, whose packing pays off only for larger matrices.
@@ -485,9 +540,10 @@ StateVec refine_with_nuisance(const WindowEstimator::Prepared& p, StateVec x, do
     while (damping <= kMaxDamping) {
       NormalMat a = at.h;
       a.diagonal() += damping * at.h.diagonal();
-      const Eigen::LDLT<NormalMat> ldlt(a);
-      const StateVec delta = -ldlt.solve(at.b);
-      if (ldlt.info() != Eigen::Success || !delta.allFinite()) {
+      Cholesky chol;
+      const bool factored = chol.compute(a);
+      const StateVec delta = factored ? StateVec(-chol.solve(at.b)) : StateVec();
+      if (!factored || !delta.allFinite()) {
         damping *= 10.0;
         continue;
       }
@@ -652,7 +708,7 @@ Eigen::Matrix3d leading_inverse_block(const NormalMat& l_inv) {
 // combination is known 1e5 times worse than the axes suggest: no fix at all. `factor`: a
 // Cholesky factorisation of h when the caller has one (a tracker's last step factored the same
 // matrix); else it is formed here.
-std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h, const Eigen::LLT<NormalMat>* factor = nullptr) {
+std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h, const Cholesky* factor = nullptr) {
   const StateVec diag = h.diagonal();
   if (!(diag.minCoeff() > 0.0) || !h.allFinite()) return std::nullopt;
   // The inverse factor proves A regular when trace(A^-1) < 1 / kMinEigenvalue, because
@@ -660,10 +716,13 @@ std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h, const Eigen::
   // and trace(A^-1) = sum_ij (L^-1)_ij^2 h_jj (Cholesky is exact under diagonal scaling, up to
   // rounding). Most windows take that; the eigen-decomposition decides the rest.
   constexpr double kMinEigenvalue = 1e-10;
-  Eigen::LLT<NormalMat> own;
-  if (!factor) factor = &own.compute(h);
-  if (factor->info() == Eigen::Success) {
-    const NormalMat l_inv = inverse_factor_columns(factor->matrixLLT(), h.cols());
+  Cholesky own;
+  if (!factor) {
+    own.compute(h);
+    factor = &own;
+  }
+  if (factor->ok()) {
+    const NormalMat l_inv = inverse_factor_columns(factor->factor(), h.cols());
     double trace = 0.0;
     for (Eigen::Index j = 0; j < h.cols(); ++j) trace += l_inv.col(j).squaredNorm() * diag[j];
     if (std::isfinite(trace) && trace < 1.0 / kMinEigenvalue) return leading_inverse_block(l_inv);
@@ -682,7 +741,7 @@ std::optional<Eigen::Matrix3d> pose_covariance(const NormalMat& h, const Eigen::
 // information carried by the light. False (the result degenerate) when the information is singular.
 // factor_with_prior: a Cholesky factorisation of with_prior(p, h_readings), when at hand.
 bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_readings, WindowEstimator::Result* res,
-                        const Eigen::LLT<NormalMat>* factor_with_prior = nullptr) {
+                        const Cholesky* factor_with_prior = nullptr) {
   const int dim = p.dim();
   {
     // The heading's information from the light: the readings and the nuisance states' own prior,
@@ -701,14 +760,14 @@ bool report_information(const WindowEstimator::Prepared& p, const NormalMat& h_r
       hoh[a] = h_light(other(a), 2);
       for (int b = 0; b < dim - 1; ++b) hoo(a, b) = h_light(other(a), other(b));
     }
-    const Eigen::LLT<NormalMat> llt(hoo);
-    bool regular = llt.info() == Eigen::Success;
+    Cholesky llt;
+    bool regular = llt.compute(hoo);
     for (int a = 0; regular && a < dim - 1; ++a) {
-      const double l = llt.matrixLLT()(a, a);
+      const double l = llt.factor()(a, a);
       regular = l * l > kMinPivot * hoo(a, a);
     }
     if (regular) {
-      const StateVec w = llt.matrixL().solve(hoh);
+      const StateVec w = llt.solve_lower(hoh);
       res->heading_information_from_light = std::max(0.0, h_light(2, 2) - w.squaredNorm());
     }
   }
@@ -1340,7 +1399,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   carry_nuisance(problem, prep, carried.nuisance, &x);
   if (!x.allFinite()) return false;
   TrackLinearisation at;
-  Eigen::LLT<NormalMat> llt;
+  Cholesky llt;
   double last_step = std::numeric_limits<double>::infinity();
   bool converged = false;
   for (int k = 0; k < options_.track_max_linearisations && !converged; ++k) {
@@ -1348,8 +1407,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
     ++res->evaluations;
     // Cholesky: h is positive definite wherever the window determines the state; where it
     // fails, the full search decides.
-    llt.compute(at.h);
-    if (llt.info() != Eigen::Success) return false;
+    if (!llt.compute(at.h)) return false;
     const StateVec delta = -llt.solve(at.b);
     const double step = std::sqrt(std::max(0.0, -delta.dot(at.b)));  // in standard deviations of the fit: h delta = -b
     if (!delta.allFinite() || !(step < last_step)) return false;
@@ -1357,7 +1415,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
       // The jump test is on the pose alone, against its marginal covariance: the nuisance states
       // of consecutive windows differ by their own sigma (one compass reading in, one out moves
       // the polynomial fits), and they are nearly linear, so Gauss-Newton takes that in stride.
-      const Eigen::Matrix3d pose_cov = leading_inverse_block(inverse_factor_columns(llt.matrixLLT(), 3));
+      const Eigen::Matrix3d pose_cov = leading_inverse_block(inverse_factor_columns(llt.factor(), 3));
       const Eigen::Vector3d d = delta.head<3>();
       const double pose_step2 = d.dot(pose_cov.ldlt().solve(d));
       if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;
