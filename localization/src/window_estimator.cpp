@@ -138,6 +138,8 @@ struct WindowEstimator::Prepared {
   mutable Eigen::VectorXd residuals;
   mutable Eigen::VectorXd huber_scale;
   mutable std::vector<InstantState> instant_states;  // one evaluation's (StateTrig)
+  // The full state the fast path converged to when its fit was poor (TrackOutcome::poor_fit).
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDim, 1> tracked_minimum;
   void reset();  // as default-constructed, the buffers' capacity kept
 };
 
@@ -1381,9 +1383,11 @@ WindowEstimator::Result WindowEstimator::update(const WindowProblem& problem, co
   // An ambiguous previous result keeps the full search: both minima stay visible.
   if (carried.alternatives.empty()) {
     Result tracked = res;
-    if (track(problem, prep, carried, &tracked)) return tracked;
+    const TrackOutcome outcome = track(problem, prep, carried, &tracked);
+    if (outcome == TrackOutcome::tracked) return tracked;
     res.evaluations = tracked.evaluations;
     for (auto& r : prep.rows) r.sigma = r.sigma_reading;  // the search starts from the readings' own noise
+    if (outcome == TrackOutcome::poor_fit) return search(problem, prep, starts, std::move(res), /*known_minimum=*/true);
   }
   return search(problem, prep, starts, std::move(res));
 }
@@ -1393,11 +1397,11 @@ WindowEstimator::Result WindowEstimator::update(const WindowProblem& problem, co
 // quadratically, so a step that does not shrink means a start that is not this window's minimum.
 // It stops once the step just taken (and applied) is below track_converged_sigmas: the steps
 // contract by 0.02-0.07 each here (the residuals are not zero), so what is left is ~1e-3 sigma.
-bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const {
+WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const {
   const int dim = prep.dim();
   StateVec x = state_vector(carried.state, dim);
   carry_nuisance(problem, prep, carried.nuisance, &x);
-  if (!x.allFinite()) return false;
+  if (!x.allFinite()) return TrackOutcome::failed;
   TrackLinearisation at;
   Cholesky llt;
   double last_step = std::numeric_limits<double>::infinity();
@@ -1407,10 +1411,10 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
     ++res->evaluations;
     // Cholesky: h is positive definite wherever the window determines the state; where it
     // fails, the full search decides.
-    if (!llt.compute(at.h)) return false;
+    if (!llt.compute(at.h)) return TrackOutcome::failed;
     const StateVec delta = -llt.solve(at.b);
     const double step = std::sqrt(std::max(0.0, -delta.dot(at.b)));  // in standard deviations of the fit: h delta = -b
-    if (!delta.allFinite() || !(step < last_step)) return false;
+    if (!delta.allFinite() || !(step < last_step)) return TrackOutcome::failed;
     if (k == 0) {
       // The jump test is on the pose alone, against its marginal covariance: the nuisance states
       // of consecutive windows differ by their own sigma (one compass reading in, one out moves
@@ -1418,7 +1422,7 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
       const Eigen::Matrix3d pose_cov = leading_inverse_block(inverse_factor_columns(llt.factor(), 3));
       const Eigen::Vector3d d = delta.head<3>();
       const double pose_step2 = d.dot(pose_cov.ldlt().solve(d));
-      if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return false;
+      if (!(pose_step2 <= options_.track_max_step_sigmas * options_.track_max_step_sigmas)) return TrackOutcome::failed;
     }
     // The step is applied: what it leaves is far below the fit's precision, and the chi-square
     // and information at its start are the minimum's to within its square. Gauss-Newton contracts
@@ -1435,11 +1439,14 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
     converged = step <= tol || (k > 0 && step <= 10.0 * tol && step * step / last_step <= tol);
     last_step = step;
   }
-  if (!converged) return false;
+  if (!converged) return TrackOutcome::failed;
   x[2] = wrap_pi(x[2]);
-  if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) return false;
+  if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) return TrackOutcome::failed;
   const double dof = res->degrees_of_freedom;
-  if (!(dof > 0.0 && at.chi2 <= dof + options_.track_max_chi2_sigmas * std::sqrt(2.0 * dof))) return false;
+  if (!(dof > 0.0 && at.chi2 <= dof + options_.track_max_chi2_sigmas * std::sqrt(2.0 * dof))) {
+    prep.tracked_minimum = x;
+    return TrackOutcome::poor_fit;
+  }
   res->state.position = x.head<2>();
   res->state.heading = x[2];
   // At the step's end: less the linear model's decrease over the last step, its square (h delta = -b).
@@ -1448,10 +1455,10 @@ bool WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const 
   res->cost = at.cost - decrease;
   res->nuisance = nuisance_at(problem, prep, x);
   // The last step factored the information with the prior, unless a row was beyond the Huber threshold.
-  if (!report_information(prep, at.information, res, at.robust_rows ? nullptr : &llt)) return false;  // the search reports it
+  if (!report_information(prep, at.information, res, at.robust_rows ? nullptr : &llt)) return TrackOutcome::failed;  // the search reports it
   res->status = Status::ok;
   res->tracked = true;
-  return true;
+  return TrackOutcome::tracked;
 }
 
 WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, const std::vector<RelativeState>& starts_in) const {
@@ -1467,7 +1474,8 @@ WindowEstimator::Result WindowEstimator::estimate(const WindowProblem& problem, 
 }
 
 WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Prepared& prep,
-                                                const std::vector<RelativeState>& starts_in, Result res) const {
+                                                const std::vector<RelativeState>& starts_in, Result res,
+                                                bool known_minimum) const {
   const int dim = prep.dim();
   std::vector<RelativeState> starts = starts_in;
   const bool given_starts = !starts_in.empty();
@@ -1553,8 +1561,9 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     // takes the noisy heading polynomials as exact and can drag the pose along the valley of
     // lateral offset against heading into the basin of another full-state minimum (2 % of the
     // draws of WindowCompassNoise's queue without this).
+    // With a known minimum (the fast path's, from the carried start) that one stands for it.
     const auto as_given = [&] {
-      if (given_starts && dim > 3) poses.push_back({state_vector(s, dim), cost, true});
+      if (given_starts && dim > 3 && !known_minimum) poses.push_back({state_vector(s, dim), cost, true});
     };
     if (merged || !pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) {
       as_given();
@@ -1573,6 +1582,16 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     as_given();
   }
   // From here the readings' noise includes the odometry remainder at the minimum at hand.
+  // The fast path's minimum from the carried start: the one its own refinement would reach (the
+  // same start, the same basin). In the urban replay 13 of 14 searches after a poor tracked fit
+  // returned it (chi-square the same within 0.4), and refining the carried start again was a
+  // third of their cost.
+  if (known_minimum) {
+    StateVec known = prep.tracked_minimum;
+    add_odometry_remainder(&prep, known);
+    const double chi2 = robust_cost(prep, known, kNoLoss, /*within=*/true);
+    minima.push_back({known, chi2, chi2 + noise_log_determinant(prep), true});
+  }
   for (const auto& pm : poses) {
     StateVec x = pm.x;
     add_odometry_remainder(&prep, x);

@@ -1114,6 +1114,41 @@ TEST(WindowTracking, FallsBackWhenTheCarriedStateIsNotTheWindowsMinimum) {
   EXPECT_FALSE(est.update(fit.problem, ambiguous).tracked);
 }
 
+// One tail light 5 % brighter than its beacon says: no state explains the readings, and the fast
+// path's minimum from the carried start fails the chi-square test. The search that follows keeps
+// that minimum in place of refining the carried start again (the same start, the same basin): it
+// must find what the full procedure from that start finds.
+TEST(WindowTracking, AfterAPoorFitTheFallbackFindsWhatTheFullProcedureFinds) {
+  const Scene s = leader_ahead(false, 12.0, 0.05, 11.0, -0.02, 8.0);
+  const RelativeState truth = s.truth();
+  Rng rng(45);
+  const auto noise = testing::default_noise_night();
+  auto obs = s.observations(&noise, &rng);
+  for (auto& o : obs)
+    if (o.led_id == s.neighbour.emitters.front().led_id) o.rss_w *= 1.05;
+  Fit fit(s, std::move(obs), truth.heading, deg_to_rad(0.3));
+  fit.problem.compass_white_sigma = deg_to_rad(0.5);
+  fit.problem.odometry_variance_rate = 2.0 * 1e-6 / 0.05;
+  const WindowEstimator est(s.ego, noise);
+  const auto reference = est.estimate(fit.problem, {truth});
+  ASSERT_EQ(reference.status, WindowEstimator::Status::ok);
+  ASSERT_GT(reference.chi2, 2.0 * reference.degrees_of_freedom) << "the brighter light must spoil the fit";
+  WindowEstimator::Carried carried;
+  carried.state = reference.state;
+  carried.nuisance = reference.nuisance;
+  const auto r = est.update(fit.problem, carried);
+  const auto full = est.estimate(fit.problem, {carried.state});
+  EXPECT_FALSE(r.tracked);
+  ASSERT_EQ(r.status, full.status);
+  const Eigen::Vector3d sd = full.covariance.diagonal().cwiseSqrt();
+  EXPECT_LE(std::abs(r.state.position.x() - full.state.position.x()), kTrackStateTolSd * sd[0]);
+  EXPECT_LE(std::abs(r.state.position.y() - full.state.position.y()), kTrackStateTolSd * sd[1]);
+  EXPECT_LE(std::abs(angle_diff(full.state.heading, r.state.heading)), kTrackStateTolSd * sd[2]);
+  EXPECT_LE((r.covariance - full.covariance).norm(), kTrackCovarianceTolRel * full.covariance.norm());
+  // A chi-square of thousands at points ~1e-3 sd apart: the same to its relative 1e-4.
+  EXPECT_NEAR(r.chi2, full.chi2, 1e-4 * full.chi2);
+}
+
 TEST(WindowTracking, InvalidTrackOptionsThrow) {
   const auto rx = testing::car_with_front_receiver(1, false);
   WindowEstimator::Options o;

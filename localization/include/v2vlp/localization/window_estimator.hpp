@@ -200,7 +200,8 @@ class WindowEstimator {
   // A tracker's next window: the result of estimate(problem, {carried.state, alternatives...}),
   // found in a few linearisations when the carried state is already near this window's minimum
   // (Options::track_*; Result::tracked), and by that full procedure otherwise (an ambiguous
-  // previous result, a jump, a poor fit, no convergence). The fast path searches no other basin:
+  // previous result, a jump, a poor fit, no convergence; after a poor fit the fast path's minimum
+  // stands for the carried start's own refinement). The fast path searches no other basin:
   // it gives the carried minimum, refined, where the full procedure might also report a second
   // one found from the pose-only fit.
   Result update(const WindowProblem& problem, const Carried& carried) const;
@@ -230,8 +231,14 @@ class WindowEstimator {
   void prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty, bool merge = true) const;
   static Prepared& scratch();  // this thread's, reused by update() and estimate()
   std::vector<RelativeState> default_starts(const WindowProblem& problem, const Prepared& prep) const;
-  Result search(const WindowProblem& problem, Prepared& prep, const std::vector<RelativeState>& starts, Result res) const;
-  bool track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const;
+  // known_minimum: the fast path converged from the carried start to a full-state minimum
+  // (Prepared::tracked_minimum) whose chi-square is too high. It is one of the search's minima,
+  // in place of the carried start's own refinement; the pose fits from the starts are refined
+  // as usual.
+  Result search(const WindowProblem& problem, Prepared& prep, const std::vector<RelativeState>& starts, Result res,
+                bool known_minimum = false) const;
+  enum class TrackOutcome { tracked, poor_fit, failed };
+  TrackOutcome track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const;
 
   std::vector<DetectorModel> detectors_;
   Options options_;
