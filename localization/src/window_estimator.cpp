@@ -1557,55 +1557,48 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     }
     res.evaluations += static_cast<int>(lm.nfev());
     const double cost = lm.fnorm();
+    if (!merged && pose.allFinite() && pose.head<2>().norm() >= options_.min_range_m) {
+      StateVec x = StateVec::Zero(dim);
+      x.head<3>() = pose;
+      const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
+                             status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
+      pose_jacobian.resize(f.values(), 3);
+      f.df(pose, pose_jacobian);  // the cached rows when LM's last evaluation was its result
+      const Eigen::Matrix3d info = pose_jacobian.transpose() * pose_jacobian;
+      const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
+      if (same == poses.end()) poses.push_back({x, cost, converged, true, info});
+      else if (cost < same->cost) *same = {x, cost, converged || same->converged, true, info};
+    }
     // A given start (a tracker's carried estimate) is also refined as it is: the pose-only fit
     // takes the noisy heading polynomials as exact and can drag the pose along the valley of
     // lateral offset against heading into the basin of another full-state minimum (2 % of the
-    // draws of WindowCompassNoise's queue without this).
-    // With a known minimum (the fast path's, from the carried start) that one stands for it.
-    const auto as_given = [&] {
-      if (given_starts && dim > 3 && !known_minimum) poses.push_back({state_vector(s, dim), cost, true});
-    };
-    if (merged || !pose.allFinite() || pose.head<2>().norm() < options_.min_range_m) {
-      as_given();
-      continue;
-    }
-    StateVec x = StateVec::Zero(dim);
-    x.head<3>() = pose;
-    const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
-                           status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
-    pose_jacobian.resize(f.values(), 3);
-    f.df(pose, pose_jacobian);  // the cached rows when LM's last evaluation was its result
-    const Eigen::Matrix3d info = pose_jacobian.transpose() * pose_jacobian;
-    const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
-    if (same == poses.end()) poses.push_back({x, cost, converged, true, info});
-    else if (cost < same->cost) *same = {x, cost, converged || same->converged, true, info};
-    as_given();
+    // draws of WindowCompassNoise's queue without this). With a known minimum (the fast path's,
+    // from the carried start) that one stands for it.
+    if (given_starts && dim > 3 && !known_minimum) poses.push_back({state_vector(s, dim), cost, true});
   }
-  // From here the readings' noise includes the odometry remainder at the minimum at hand.
+  // From here the readings' noise includes the odometry remainder at the minimum at hand. A
+  // nearer pose has larger gradients and so more remainder noise, which would lower its
+  // chi-square by itself: the minima are ranked by the likelihood, the noise's size included.
+  const auto keep = [&](const StateVec& x, bool converged) {
+    add_odometry_remainder(&prep, x);
+    const double chi2 = robust_cost(prep, x, kNoLoss, /*within=*/true);
+    const double cost = chi2 + noise_log_determinant(prep);
+    const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) { return same_minimum(m.x, x); });
+    if (same == minima.end()) minima.push_back({x, chi2, cost, converged});
+    else if (cost < same->cost) *same = {x, chi2, cost, converged || same->converged};
+  };
   // The fast path's minimum from the carried start: the one its own refinement would reach (the
   // same start, the same basin). In the urban replay 13 of 14 searches after a poor tracked fit
   // returned it (chi-square the same within 0.4), and refining the carried start again was a
   // third of their cost.
-  if (known_minimum) {
-    StateVec known = prep.tracked_minimum;
-    add_odometry_remainder(&prep, known);
-    const double chi2 = robust_cost(prep, known, kNoLoss, /*within=*/true);
-    minima.push_back({known, chi2, chi2 + noise_log_determinant(prep), true});
-  }
+  if (known_minimum) keep(prep.tracked_minimum, true);
   for (const auto& pm : poses) {
     StateVec x = pm.x;
     add_odometry_remainder(&prep, x);
     if (dim > 3) x = refine_with_nuisance(prep, x, options_.huber_threshold, &res.evaluations);
     x[2] = wrap_pi(x[2]);
     if (!x.allFinite() || x.head<2>().norm() < options_.min_range_m) continue;
-    // A nearer pose has larger gradients and so more remainder noise, which would lower its
-    // chi-square by itself: the minima are ranked by the likelihood, the noise's size included.
-    add_odometry_remainder(&prep, x);
-    const double chi2 = robust_cost(prep, x, kNoLoss, /*within=*/true);
-    const double cost = chi2 + noise_log_determinant(prep);
-    const auto same = std::find_if(minima.begin(), minima.end(), [&](const Minimum& m) { return same_minimum(m.x, x); });
-    if (same == minima.end()) minima.push_back({x, chi2, cost, pm.converged});
-    else if (cost < same->cost) *same = {x, chi2, cost, pm.converged || same->converged};
+    keep(x, pm.converged);
   }
   if (minima.empty()) {
     res.status = Status::not_converged;

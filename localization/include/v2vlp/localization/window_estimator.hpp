@@ -118,8 +118,8 @@ class WindowEstimator {
     // Converged when what the steps leave is below track_converged_sigmas in the window's own
     // information metric: a step (applied) that small, or from the second step on, one below ten
     // times it whose square over the previous step is (the steps contract by 0.02-0.07 each, so
-    // that is what the applied step leaves); the chi-square is then the linear model's at its end. The error left is ~1e-3 of the estimate's standard
-    // deviation typically, at most ~1e-2. A carried state far out takes more than four steps
+    // that is what the applied step leaves); the chi-square is then the linear model's at its end.
+    // The error left is ~1e-3 of the estimate's standard deviation typically, at most ~1e-2. A carried state far out takes more than four steps
     // (7 % of the urban replay's updates took more); a fallback costs ~20 linearisations.
     // The carried pose must lie within track_max_step_sigmas of the first step's target (its
     // marginal metric): a window slid by 0.1 s moves it by ~9 typically and up to ~30 in the
