@@ -119,6 +119,8 @@ struct WindowEstimator::Prepared {
   int ne = 0, nn = 0;  // nuisance states of the ego and of the neighbour
   int no = 0;          // odometry modes (two states each)
   bool odometry_remainder = false;  // some row's noise takes a remainder of the walk
+  // The walk's span T back from t_ref [s] and its modes' scale sqrt(2 rate T) [m] (no > 0).
+  double odometry_span_s = 0.0, odometry_scale_m = 0.0;
   int odometry_offset() const { return 3 + ne + nn; }
   int dim() const { return 3 + ne + nn + 2 * no; }
   bool has_prior = false;  // a prior on the relative heading
@@ -143,14 +145,27 @@ struct WindowEstimator::Prepared {
   void reset();  // as default-constructed, the buffers' capacity kept
 };
 
-RelativeState carry_relative_state(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
-                                   const LocalTrajectory& neighbour) {
-  const Pose2 e = ego.relative_pose(t_prev), n = neighbour.relative_pose(t_prev);
+namespace {
+// The relative pose at t_prev carried to t_ref by e and n, the ego's and the neighbour's poses at
+// t_prev in their frames at t_ref; and back.
+RelativeState carry_by(const RelativeState& at_prev, const Pose2& e, const Pose2& n) {
   const Eigen::Vector2d position = e.to_world(at_prev.position);  // neighbour at t_prev, ego frame at t_ref
   RelativeState s;
   s.heading = wrap_pi(e.yaw + at_prev.heading - n.yaw);
   s.position = position - Pose2{Eigen::Vector2d::Zero(), s.heading}.to_world(n.position);
   return s;
+}
+RelativeState carry_back_by(const RelativeState& at_ref, const Pose2& e, const Pose2& n) {
+  RelativeState s;
+  s.heading = wrap_pi(at_ref.heading - e.yaw + n.yaw);
+  s.position = e.to_body(at_ref.position + Pose2{Eigen::Vector2d::Zero(), at_ref.heading}.to_world(n.position));
+  return s;
+}
+}  // namespace
+
+RelativeState carry_relative_state(const RelativeState& at_prev, double t_prev, const LocalTrajectory& ego,
+                                   const LocalTrajectory& neighbour) {
+  return carry_by(at_prev, ego.relative_pose(t_prev), neighbour.relative_pose(t_prev));
 }
 
 namespace {
@@ -1065,6 +1080,26 @@ void merge_readings(double t_ref, double bucket_s, WindowEstimator::Prepared* p)
     for (std::size_t j = i; j > 0 && out[j].time_s < out[j - 1].time_s; --j) std::swap(out[j], out[j - 1]);
   std::swap(p->usable, out);
 }
+
+// The odometry walk's modes at s = t_ref - t in [0, T] (Prepared::no > 0): mode j is
+// sqrt(lambda_j) phi_j(s) with phi_j = sqrt(2/T) sin(w_j s / T), lambda_j = rate T^2 / w_j^2,
+// w_j = (j + 1/2) pi (the Karhunen-Loeve expansion of a Wiener process on [0, T]).
+Eigen::Matrix<double, 1, WindowEstimator::Prepared::kMaxOdometryModes> odometry_basis(const WindowEstimator::Prepared& p,
+                                                                                       double s) {
+  Eigen::Matrix<double, 1, WindowEstimator::Prepared::kMaxOdometryModes> basis;
+  basis.setZero();
+  // sin((j + 1/2) a) for j = 0, 1, ... by the recurrence sin(b + a) = 2 cos(a) sin(b) -
+  // sin(b - a), from sin(-a/2) and sin(a/2): one sine, not one per mode.
+  const double a = kPi * s / p.odometry_span_s, half = std::sin(0.5 * a), two_cos = 2.0 - 4.0 * half * half;
+  double before = -half, sine = half;
+  for (int j = 0; j < p.no; ++j) {
+    basis[j] = p.odometry_scale_m / ((j + 0.5) * kPi) * sine;
+    const double next = two_cos * sine - before;
+    before = sine;
+    sine = next;
+  }
+  return basis;
+}
 }  // namespace
 
 void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::string* why_empty, bool merge) const {
@@ -1216,30 +1251,20 @@ void WindowEstimator::prepare(const WindowProblem& problem, Prepared& p, std::st
     }
     p.rows.push_back(r);
   }
-  // The odometry walk, zero at t_ref and growing backwards over the window's span T: mode j is
-  // sqrt(lambda_j) phi_j(s) with phi_j = sqrt(2/T) sin(w_j s / T), lambda_j = rate T^2 / w_j^2,
-  // w_j = (j + 1/2) pi (the Karhunen-Loeve expansion of a Wiener process on [0, T]).
+  // The odometry walk, zero at t_ref and growing backwards over the window's span T, in modes
+  // (odometry_basis) and what they leave of its variance.
   const double rate = problem.odometry_variance_rate;
   double span = 0.0;
   for (const auto& in : p.instants) span = std::max(span, problem.reference_time_s - in.time_s);
   if (std::isfinite(rate) && rate > 0.0 && span > 0.0) {
     p.no = options_.odometry_modes;
-    const double scale = std::sqrt(2.0 * rate * span);
+    p.odometry_span_s = span;
+    p.odometry_scale_m = std::sqrt(2.0 * rate * span);
     for (std::size_t i = 0; i < p.instants.size(); ++i) {
       auto& in = p.instants[i];
       const double s_k = std::clamp(problem.reference_time_s - in.time_s, 0.0, span);
-      // sin((j + 1/2) a) for j = 0, 1, ... by the recurrence sin(b + a) = 2 cos(a) sin(b) -
-      // sin(b - a), from sin(-a/2) and sin(a/2): one sine per instant, not one per mode.
-      const double a = kPi * s_k / span, half = std::sin(0.5 * a), two_cos = 2.0 - 4.0 * half * half;
-      double before = -half, sine = half, modelled = 0.0;
-      for (int j = 0; j < p.no; ++j) {
-        in.odometry_basis[j] = scale / ((j + 0.5) * kPi) * sine;
-        modelled += in.odometry_basis[j] * in.odometry_basis[j];
-        const double next = two_cos * sine - before;
-        before = sine;
-        sine = next;
-      }
-      in.odometry_remainder = std::max(0.0, rate * s_k - modelled);
+      in.odometry_basis = odometry_basis(p, s_k);
+      in.odometry_remainder = std::max(0.0, rate * s_k - in.odometry_basis.squaredNorm());
       if (in.odometry_remainder > 0.0) p.odometry_remainder = true;
     }
   }
@@ -1357,6 +1382,43 @@ void carry_nuisance(const WindowProblem& problem, const WindowEstimator::Prepare
   if (n.odometry_modes.size() == 2 * p.no) x->tail(2 * p.no) = n.odometry_modes;
 }
 
+// The carried pose (x's first three states) carried again from t_prev, the previous reference
+// time, by the motion as the carried nuisance states (carry_nuisance, in x) correct it. The caller
+// carried it by the new window's trajectories as fitted (carry_relative_state); the states
+// beside it say that this motion is off: each heading polynomial's correction turns and moves its
+// vehicle between the two times, and the odometry walk moves the ego. The pose and the states
+// agree only when the pose is carried by the corrected motion. In windows slid by 0.1 s the pose
+// carried as fitted is typically ~10 standard deviations of the full state from the window's
+// minimum (1-5 of its own marginal: the pose given the nuisance states is far sharper), and took
+// a Gauss-Newton step more than the pose carried so (3.06 -> 2.26 linearisations, 1 PD).
+void recarry_pose(const WindowProblem& problem, const WindowEstimator::Prepared& p, double t_prev, StateVec* x) {
+  const LocalTrajectory& ego = *problem.ego_motion;
+  const LocalTrajectory& nb = *problem.neighbour_motion;
+  const double t_ref = problem.reference_time_s;
+  if (!std::isfinite(t_prev) || t_prev > t_ref || t_prev < std::max(ego.first_time_s(), nb.first_time_s())) return;
+  LocalTrajectory::PoseJacobian ego_jac, nb_jac;
+  const Pose2 e = ego.relative_pose(t_prev, &ego_jac), n = nb.relative_pose(t_prev, &nb_jac);
+  Pose2 ec = e, nc = n;
+  for (int j = 0; j < p.ne; ++j) {
+    ec.position += ego_jac.block<2, 1>(0, j) * (*x)[3 + j];
+    ec.yaw += ego_jac(2, j) * (*x)[3 + j];
+  }
+  for (int j = 0; j < p.nn; ++j) {
+    nc.position += nb_jac.block<2, 1>(0, j) * (*x)[3 + p.ne + j];
+    nc.yaw += nb_jac(2, j) * (*x)[3 + p.ne + j];
+  }
+  if (p.no > 0) {
+    const auto basis = odometry_basis(p, std::min(t_ref - t_prev, p.odometry_span_s));
+    for (int j = 0; j < p.no; ++j) ec.position -= basis[j] * x->segment<2>(p.odometry_offset() + 2 * j);
+  }
+  RelativeState carried;
+  carried.position = x->head<2>();
+  carried.heading = (*x)[2];
+  const RelativeState again = carry_by(carry_back_by(carried, e, n), ec, nc);
+  x->head<2>() = again.position;
+  (*x)[2] = again.heading;
+}
+
 // The fields of a result that the readings and the model fix, whatever the fit.
 void describe_window(const WindowEstimator::Prepared& prep, WindowEstimator::Result* res) {
   const int dim = prep.dim();
@@ -1401,6 +1463,7 @@ WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& proble
   const int dim = prep.dim();
   StateVec x = state_vector(carried.state, dim);
   carry_nuisance(problem, prep, carried.nuisance, &x);
+  recarry_pose(problem, prep, carried.nuisance.reference_time_s, &x);
   if (!x.allFinite()) return TrackOutcome::failed;
   TrackLinearisation at;
   Cholesky llt;

@@ -952,8 +952,18 @@ struct TrackDrive {
 };
 
 // Drives with the service's noise: night receiver, compasses 0.5 deg white, odometry issue 6's.
+// A window slid by 0.1 s, started from the previous minimum carried by the motion its nuisance
+// states correct (Carried), takes two Gauss-Newton steps: the new readings' pull (a few
+// sigmas) and one that shows convergence (steps contract by ~0.05). 2.06 linearisations on
+// average over the random drives, 2.33 over the awkward ones (the queue's 2.91); with the pose
+// carried by the trajectories as fitted, beside nuisance states that correct them, 2.31
+// (multiface) and 3.05 (the field-of-view edge 4.22, two of its windows falling back).
+constexpr double kSlidLinearisationsMax = 2.2;
+constexpr double kAwkwardSlidLinearisationsMax = 2.6;
+
 struct TrackCounts {
   int windows = 0, tracked = 0;
+  int slid_tracked = 0, slid_linearisations = 0;  // tracked windows slid by 0.1 s, their evaluations
 };
 
 void check_drive(const TrackDrive& d, Rng& rng, TrackCounts* counts) {
@@ -997,6 +1007,10 @@ void check_drive(const TrackDrive& d, Rng& rng, TrackCounts* counts) {
     const std::string where = std::string(d.name) + " t_ref " + std::to_string(w.t_ref);
     if (fast.tracked) {
       ++counts->tracked;
+      if (d.step_samples == 10) {
+        ++counts->slid_tracked;
+        counts->slid_linearisations += fast.evaluations;
+      }
       ASSERT_EQ(full.status, WindowEstimator::Status::ok) << where << ": the fast path took a window the search finds " << to_string(full.status);
       EXPECT_EQ(fast.status, WindowEstimator::Status::ok) << where;
       const Eigen::Vector3d sd = full.covariance.diagonal().cwiseSqrt();
@@ -1031,9 +1045,11 @@ TEST(WindowTracking, FastPathAgreesWithTheFullProcedureOverSlidingWindows) {
       // Slid by one sample (the benchmark's tracker) and by 0.1 s (the service's update period).
       check_drive({"random", random_following_scene(rng, multiface), 4, i % 2 == 0 ? 1 : 10}, rng, &counts);
     }
-    std::printf("%s: %d of %d windows tracked\n", multiface ? "multiface" : "single", counts.tracked, counts.windows);
+    std::printf("%s: %d of %d windows tracked; slid by 0.1 s, %.2f linearisations each\n", multiface ? "multiface" : "single",
+                counts.tracked, counts.windows, static_cast<double>(counts.slid_linearisations) / std::max(1, counts.slid_tracked));
     // Most windows of a drive are the carried minimum, refined: the fast path must take them.
     EXPECT_GT(counts.tracked, counts.windows * 3 / 4);
+    EXPECT_LE(counts.slid_linearisations, kSlidLinearisationsMax * counts.slid_tracked);
   }
 }
 
@@ -1066,12 +1082,17 @@ TEST(WindowTracking, AgreesOnAwkwardDrives) {
   }
   // Behind a standing car at 2.5 m (WindowCompassNoise's valley of lateral offset against heading).
   drives.push_back({"queue", leader_ahead(false, 0.0, 0.0, 0.0, 0.0, 2.5), 12, 10});
+  TrackCounts all;
   for (const auto& d : drives) {
     TrackCounts counts;
     check_drive(d, rng, &counts);
-    std::printf("%s: %d of %d windows tracked\n", d.name, counts.tracked, counts.windows);
+    all.slid_tracked += counts.slid_tracked;
+    all.slid_linearisations += counts.slid_linearisations;
+    std::printf("%s: %d of %d windows tracked; %.2f linearisations each\n", d.name, counts.tracked, counts.windows,
+                static_cast<double>(counts.slid_linearisations) / std::max(1, counts.slid_tracked));
     EXPECT_GT(counts.windows, 0) << d.name;
   }
+  EXPECT_LE(all.slid_linearisations, kAwkwardSlidLinearisationsMax * all.slid_tracked);
 }
 
 TEST(WindowTracking, FallsBackWhenTheCarriedStateIsNotTheWindowsMinimum) {

@@ -119,13 +119,15 @@ class WindowEstimator {
     // information metric: a step (applied) that small, or from the second step on, one below ten
     // times it whose square over the previous step is (the steps contract by 0.02-0.07 each, so
     // that is what the applied step leaves); the chi-square is then the linear model's at its end.
-    // The error left is ~1e-3 of the estimate's standard deviation typically, at most ~1e-2. A carried state far out takes more than four steps
-    // (7 % of the urban replay's updates took more); a fallback costs ~20 linearisations.
+    // The error left is ~1e-3 of the estimate's standard deviation typically, at most ~1e-2.
+    // A carried state far out takes more than four steps (3 % of the urban replay's tracked
+    // updates, 1 PD); a fallback costs ~20 linearisations.
     // The carried pose must lie within track_max_step_sigmas of the first step's target (its
-    // marginal metric): a window slid by 0.1 s moves it by ~9 typically and up to ~30 in the
-    // urban replay (its heading polynomials move with ten new compass readings; a cm-precise
-    // multiface fix moves by more sigmas than a single one), and every such start converged to
-    // the full search's minimum within 0.1 mm; a jump or a wrong basin moves it by far more.
+    // marginal metric): a window slid by 0.1 s moves it by ~2 typically, 10 at the 95th
+    // percentile and up to ~36 in the urban replay (its heading polynomials move with ten new
+    // compass readings; a cm-precise multiface fix moves by more sigmas than a single one), and
+    // every such start converged to the full search's minimum within 0.1 mm; a jump or a wrong
+    // basin moves it by far more.
     // The chi-square must be within track_max_chi2_sigmas standard deviations of its
     // expectation: a minimum that does not explain the readings gets the full search.
     int track_max_linearisations = 8;
@@ -181,6 +183,9 @@ class WindowEstimator {
 
   // A tracker's previous estimate, carried to the new window's reference time.
   struct Carried {
+    // Carried by the new window's trajectories as fitted (carry_relative_state). With the
+    // nuisance below, update() carries it again from nuisance.reference_time_s by the motion as
+    // those states correct it, so that pose and states agree (a Gauss-Newton step fewer).
     RelativeState state;
     // The previous Result::nuisance: the heading polynomials are re-expressed about the new
     // reference time and against the new fits; the odometry modes are taken as they are (the
