@@ -26,6 +26,47 @@ void half_angle(double a, double* s, double* c) {
   *s = h * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
   *c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
 }
+
+// The inverse of a small symmetric positive definite matrix (the fit's normal equations, at most
+// 4 x 4) by its LDL^T factors, written out: Eigen's complete orthogonal decomposition of run-time
+// size spends ~4 k instructions on it, a quarter of a trajectory's construction. False when a
+// pivot falls below 1e-12 of the largest diagonal entry (numerically singular: beacons bunched in
+// time), where the caller takes the pseudo-inverse instead.
+using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+bool spd_inverse(const SmallMat& a, SmallMat* inv) {
+  const Eigen::Index n = a.rows();
+  double l[4][4] = {}, d[4] = {};
+  const double floor = 1e-12 * a.diagonal().maxCoeff();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double dj = a(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) dj -= l[j][k] * l[j][k] * d[k];
+    if (!(dj > floor)) return false;
+    d[j] = dj;
+    l[j][j] = 1.0;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double v = a(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) v -= l[i][k] * l[j][k] * d[k];
+      l[i][j] = v / dj;
+    }
+  }
+  // inv = L^-T D^-1 L^-1, column by column: solve L y = e_c, then L^T x = D^-1 y.
+  inv->resize(n, n);
+  for (Eigen::Index c = 0; c < n; ++c) {
+    double y[4] = {};
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double v = i == c ? 1.0 : 0.0;
+      for (Eigen::Index k = 0; k < i; ++k) v -= l[i][k] * y[k];
+      y[i] = v;
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      double v = y[i] / d[i];
+      for (Eigen::Index k = i + 1; k < n; ++k) v -= l[k][i] * (*inv)(k, c);
+      (*inv)(i, c) = v;
+    }
+  }
+  *inv = (0.5 * (*inv + inv->transpose())).eval();  // symmetric to the last bit, as a covariance
+  return true;
+}
 }  // namespace
 
 LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, double reference_time_s)
@@ -45,55 +86,63 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
       throw std::invalid_argument("LocalTrajectory: beacons must have strictly increasing times");
   }
   const int n = static_cast<int>(beacons.size());
-  // Unwrap the headings along the window (a vehicle does not turn by pi between beacons).
+  // Unwrap the headings along the window (a vehicle does not turn by pi between beacons), into
+  // yaws_ for now: the smoothed headings replace them below.
   yaw0_ = beacons.front().yaw;
-  std::vector<double> unwrapped(static_cast<std::size_t>(n));
-  times_.reserve(static_cast<std::size_t>(n));
+  times_.resize(static_cast<std::size_t>(n));
+  yaws_.resize(static_cast<std::size_t>(n));
   double prev = 0.0;
   for (int i = 0; i < n; ++i) {
     prev += i == 0 ? 0.0 : angle_diff(beacons[i - 1].yaw, beacons[i].yaw);
-    unwrapped[static_cast<std::size_t>(i)] = prev;
-    times_.push_back(beacons[i].time_s);
+    yaws_[static_cast<std::size_t>(i)] = prev;
+    times_[static_cast<std::size_t>(i)] = beacons[i].time_s;
   }
   // Least-squares polynomial of the heading in x = (t - t_ref) / scale, scaled to the window so
   // that the monomials on [-1, 0] stay well conditioned (the normal equations' condition number
   // is below 2e4 for a cubic over evenly spread beacons: 1e-12 of the coefficients, against a
   // compass noise of 1e-2 rad); never more terms than beacons. The normal equations are formed
-  // directly (a service builds two trajectories from ~100 pseudo-beacons per window update),
-  // and their pseudo-inverse is also the fit's unit covariance.
+  // directly, from the moments sum x^k (a service builds two trajectories from ~100
+  // pseudo-beacons per window update), and their pseudo-inverse is also the fit's unit covariance.
   const int terms = std::min(options.heading_polynomial_degree + 1, n);
   const double scale = std::max(1e-3, times_.back() - times_.front());
-  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
+  const double inv_scale = 1.0 / scale;
+  using Small = SmallMat;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
-  Small ata = Small::Zero(terms, terms);
-  SmallVec aty = SmallVec::Zero(terms), row(terms);
+  double moments[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, aty_sums[4] = {0.0, 0.0, 0.0, 0.0};
+  const int orders = 2 * terms - 1;
   for (int i = 0; i < n; ++i) {
-    const double x = (times_[static_cast<std::size_t>(i)] - t_ref) / scale;
+    const double x = (times_[static_cast<std::size_t>(i)] - t_ref) * inv_scale;
+    const double u = yaws_[static_cast<std::size_t>(i)];
     double p = 1.0;
-    for (int j = 0; j < terms; ++j, p *= x) row[j] = p;
-    // The lower triangle by hand: at most ten products, where Eigen's rank update dispatches a
-    // general kernel per beacon.
-    for (int a = 0; a < terms; ++a) {
-      for (int b = 0; b <= a; ++b) ata(a, b) += row[a] * row[b];
-      aty[a] += unwrapped[static_cast<std::size_t>(i)] * row[a];
+    for (int k = 0; k < orders; ++k, p *= x) {
+      moments[k] += p;
+      if (k < terms) aty_sums[k] += u * p;
     }
   }
-  ata.triangularView<Eigen::StrictlyUpper>() = ata.transpose();
-  const Small ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
+  Small ata(terms, terms);
+  SmallVec aty(terms);
+  for (int a = 0; a < terms; ++a) {
+    aty[a] = aty_sums[a];
+    for (int b = 0; b < terms; ++b) ata(a, b) = moments[a + b];
+  }
+  Small ata_inv;
+  if (!spd_inverse(ata, &ata_inv)) ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
   const SmallVec scaled = ata_inv * aty;
-  if (n > terms) {
-    double rss = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double x = (times_[static_cast<std::size_t>(i)] - t_ref) / scale;
-      double y = 0.0;
-      for (int j = terms - 1; j >= 0; --j) y = y * x + scaled[j];
-      rss += (y - unwrapped[static_cast<std::size_t>(i)]) * (y - unwrapped[static_cast<std::size_t>(i)]);
-    }
-    residual_rms_ = std::sqrt(rss / (n - terms));
+  // The smoothed headings at the beacons (less yaw0_, unwrapped: every use takes them modulo
+  // 2 pi) and the residuals' RMS, in one pass.
+  double rss = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double x = (times_[static_cast<std::size_t>(i)] - t_ref) * inv_scale;
+    double y = 0.0;
+    for (int j = terms - 1; j >= 0; --j) y = y * x + scaled[j];
+    const double r = y - yaws_[static_cast<std::size_t>(i)];
+    rss += r * r;
+    yaws_[static_cast<std::size_t>(i)] = y;
   }
+  if (n > terms) residual_rms_ = std::sqrt(rss / (n - terms));
   // Back to powers of (t - t_ref): c_j = c'_j / scale^j, and the covariance likewise.
   SmallVec unscale(terms);
-  for (int j = 0; j < terms; ++j) unscale[j] = std::pow(scale, -j);
+  for (int j = 0; j < terms; ++j) unscale[j] = j == 0 ? 1.0 : unscale[j - 1] * inv_scale;
   coeffs_ = scaled.cwiseProduct(unscale);
   unit_covariance_ = unscale.asDiagonal() * ata_inv * unscale.asDiagonal();
 
@@ -102,9 +151,7 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   // (its cosine and sine from the half angle's, which the arc needs anyway): one sincos in all,
   // not one per beacon; the rounding this accumulates is ~1e-16 rad per beacon.
   positions_.resize(n);
-  yaws_.resize(n);
   positions_[0] = Eigen::Vector2d::Zero();
-  for (int i = 0; i < n; ++i) yaws_[i] = angle_diff(yaw0_, smoothed_yaw(times_[i]));
   segments_.resize(n > 1 ? n - 1 : 0);
   turn_times_.resize(n);
   turn_times_[0] = times_[0];
@@ -150,14 +197,16 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   // frame's time), whose derivative with respect to c_j is (t - t_ref)^j: the rotated
   // displacement turns by it.
   const int nj = terms - 1;
-  position_jacobians_.assign(n, PositionJacobian::Zero(2, nj));
+  position_jacobians_.resize(n);
+  position_jacobians_[0].setZero();
   for (int i = 1; i < n; ++i) {
     const Eigen::Vector2d step = positions_[i] - positions_[i - 1];
     const Eigen::Vector2d turned(-step.y(), step.x());
     const double tau = turn_times_[i] - t_ref;
-    position_jacobians_[i] = position_jacobians_[i - 1];
+    PositionJacobian& jac = position_jacobians_[i];
+    jac = position_jacobians_[i - 1];
     double p = tau;
-    for (int j = 0; j < nj; ++j, p *= tau) position_jacobians_[i].col(j) += turned * p;
+    for (int j = 0; j < nj; ++j, p *= tau) jac.col(j) += turned * p;
   }
   ref_position_jacobian_ = integrated_position_jacobian(t_ref);
 }
@@ -187,7 +236,7 @@ LocalTrajectory::PoseJacobian LocalTrajectory::relative_pose_jacobian(double t, 
   const int nj = heading_terms() - 1;
   PoseJacobian jac(3, nj);
   // relative position = R(-yaw_ref) (P(t) - P(t_ref)); yaw_ref does not depend on c_j, j >= 1.
-  jac.topRows<2>() = ref_rotation_t_ * (integrated_position_jacobian(t, segment) - ref_position_jacobian_);
+  jac.topRows<2>() = (ref_rotation_t_ * (integrated_position_jacobian(t, segment) - ref_position_jacobian_)).leftCols(nj);
   const double tau = t - t_ref_;
   double p = tau;
   for (int j = 0; j < nj; ++j, p *= tau) jac(2, j) = p;

@@ -46,6 +46,29 @@ TEST(LocalTrajectory, HeadingsAreUnwrappedAcrossPi) {
     EXPECT_NEAR((tr.relative_pose(t).position - ref.to_body(s.ego_motion.at(t).position)).norm(), 0.0, kTrajectoryTolM);
 }
 
+TEST(LocalTrajectory, BeaconsBunchedInTimeGetTheLeastSquaresFitTheyResolve) {
+  // Three beacons within 2 ns: the quadratic's normal equations are singular to ~1e-23 of their
+  // scale, below the Cholesky inverse's pivot floor. The pseudo-inverse drops the term the times
+  // cannot resolve: the fit is the least-squares line through the readings 0.30, 0.31, 0.29 rad
+  // (0.305 at the first, 0.295 at the last), where the quadratic through all three would give
+  // 0.29 at the last. Every displacement is turned by the smoothed heading there.
+  std::vector<BeaconSample> beacons(3);
+  const double yaws[3] = {0.30, 0.31, 0.29};
+  for (int i = 0; i < 3; ++i) {
+    beacons[i].time_s = 5.0 + 1e-9 * i;
+    beacons[i].yaw = yaws[i];
+    beacons[i].displacement = Eigen::Vector2d(1e-8, 0.0);  // 10 m/s for 1 ns
+  }
+  const LocalTrajectory tr(beacons, beacons.back().time_s);
+  ASSERT_TRUE(tr.heading_coefficients().allFinite());
+  // Rounding of a fit over times 1e-9 apart at t = 5 s: ~1e-16 / 1e-9 of the slope's 5e6 rad/s.
+  constexpr double kBunchedYawTol = 1e-6;
+  EXPECT_NEAR(tr.smoothed_yaw(beacons.front().time_s), 0.305, kBunchedYawTol);
+  EXPECT_NEAR(tr.smoothed_yaw(beacons.back().time_s), 0.295, kBunchedYawTol);
+  EXPECT_TRUE(tr.relative_pose(beacons.front().time_s).position.allFinite());
+  EXPECT_TRUE(tr.coefficient_covariance(0.01).allFinite());
+}
+
 TEST(LocalTrajectory, SmoothingAveragesCompassWhiteNoise) {
   Scene s;
   s.ego_motion = Motion{{0, 0}, 1.0, 10.0, 0.1};

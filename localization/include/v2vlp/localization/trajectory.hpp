@@ -75,7 +75,9 @@ class LocalTrajectory {
   Pose2 relative_pose(double t, PoseJacobian* jacobian) const;
 
  private:
-  using PositionJacobian = Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 3>;
+  // d position / d c_j, j = 1..3 (the columns past heading_terms() - 1 zero): of fixed size, so
+  // that the per-beacon vector of them is filled without a run-time-size copy per beacon.
+  using PositionJacobian = Eigen::Matrix<double, 2, 3>;
   // The arc joining beacons i and i+1, formed once: a query costs one sincos.
   struct Segment {
     Eigen::Matrix2d chord_rotation;  // chord direction (x axis along the chord)
