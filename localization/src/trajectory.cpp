@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "v2vlp/localization/angles.hpp"
+#include "small_cholesky.hpp"
 
 namespace v2vlp {
 namespace {
@@ -25,47 +26,6 @@ void half_angle(double a, double* s, double* c) {
   const double h2 = h * h;
   *s = h * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0 * (1.0 - h2 / 42.0 * (1.0 - h2 / 72.0))));
   *c = 1.0 - h2 / 2.0 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0 * (1.0 - h2 / 56.0)));
-}
-
-// The inverse of a small symmetric positive definite matrix (the fit's normal equations, at most
-// 4 x 4) by its LDL^T factors, written out: Eigen's complete orthogonal decomposition of run-time
-// size spends ~4 k instructions on it, a quarter of a trajectory's construction. False when a
-// pivot falls below 1e-12 of the largest diagonal entry (numerically singular: beacons bunched in
-// time), where the caller takes the pseudo-inverse instead.
-using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 4, 4>;
-bool spd_inverse(const SmallMat& a, SmallMat* inv) {
-  const Eigen::Index n = a.rows();
-  double l[4][4] = {}, d[4] = {};
-  const double floor = 1e-12 * a.diagonal().maxCoeff();
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double dj = a(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) dj -= l[j][k] * l[j][k] * d[k];
-    if (!(dj > floor)) return false;
-    d[j] = dj;
-    l[j][j] = 1.0;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = a(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) v -= l[i][k] * l[j][k] * d[k];
-      l[i][j] = v / dj;
-    }
-  }
-  // inv = L^-T D^-1 L^-1, column by column: solve L y = e_c, then L^T x = D^-1 y.
-  inv->resize(n, n);
-  for (Eigen::Index c = 0; c < n; ++c) {
-    double y[4] = {};
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double v = i == c ? 1.0 : 0.0;
-      for (Eigen::Index k = 0; k < i; ++k) v -= l[i][k] * y[k];
-      y[i] = v;
-    }
-    for (Eigen::Index i = n - 1; i >= 0; --i) {
-      double v = y[i] / d[i];
-      for (Eigen::Index k = i + 1; k < n; ++k) v -= l[k][i] * (*inv)(k, c);
-      (*inv)(i, c) = v;
-    }
-  }
-  *inv = (0.5 * (*inv + inv->transpose())).eval();  // symmetric to the last bit, as a covariance
-  return true;
 }
 }  // namespace
 
@@ -102,11 +62,11 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   // is below 2e4 for a cubic over evenly spread beacons: 1e-12 of the coefficients, against a
   // compass noise of 1e-2 rad); never more terms than beacons. The normal equations are formed
   // directly, from the moments sum x^k (a service builds two trajectories from ~100
-  // pseudo-beacons per window update), and their pseudo-inverse is also the fit's unit covariance.
+  // pseudo-beacons per window update), and their inverse is also the fit's unit covariance.
   const int terms = std::min(options.heading_polynomial_degree + 1, n);
   const double scale = std::max(1e-3, times_.back() - times_.front());
   const double inv_scale = 1.0 / scale;
-  using Small = SmallMat;
+  using Small = detail::SmallCholesky<4>::Mat;
   using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 4, 1>;
   double moments[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, aty_sums[4] = {0.0, 0.0, 0.0, 0.0};
   const int orders = 2 * terms - 1;
@@ -125,8 +85,13 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
     aty[a] = aty_sums[a];
     for (int b = 0; b < terms; ++b) ata(a, b) = moments[a + b];
   }
-  Small ata_inv;
-  if (!spd_inverse(ata, &ata_inv)) ata_inv = ata.completeOrthogonalDecomposition().pseudoInverse();
+  // Inverted by its Cholesky factor; a pivot below 1e-12 of the largest diagonal entry is
+  // numerically singular (beacons bunched in time): then the pseudo-inverse, which drops the
+  // terms the times cannot resolve.
+  detail::SmallCholesky<4> chol;
+  const Small ata_inv = chol.compute(ata, 1e-12 * ata.diagonal().maxCoeff())
+                            ? chol.inverse()
+                            : Small(ata.completeOrthogonalDecomposition().pseudoInverse());
   const SmallVec scaled = ata_inv * aty;
   // The smoothed headings at the beacons (less yaw0_, unwrapped: every use takes them modulo
   // 2 pi) and the residuals' RMS, in one pass.

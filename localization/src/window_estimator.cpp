@@ -11,6 +11,7 @@
 #include <unsupported/Eigen/LevenbergMarquardt>
 
 #include "v2vlp/localization/angles.hpp"
+#include "small_cholesky.hpp"
 
 namespace v2vlp {
 
@@ -177,60 +178,8 @@ using GradRow = Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, Win
 using NormalMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, WindowEstimator::Prepared::kMaxDim,
                                 WindowEstimator::Prepared::kMaxDim>;
 
-// Cholesky factor h = L L^T of normal equations (symmetric, at most kMaxDim square), written
-// out: Eigen's LLT of a 15 x 15 matrix of run-time size spends ~10 k instructions in its block
-// expressions, four times these loops. compute() fails (ok() false) at a pivot that is not
-// positive and finite: h is then not (numerically) positive definite. Only the lower triangle of
-// h is read; factor()'s upper triangle is zero.
-class Cholesky {
- public:
-  bool compute(const NormalMat& h) {
-    const Eigen::Index n = h.rows();
-    l_.setZero(n, n);
-    ok_ = false;
-    for (Eigen::Index j = 0; j < n; ++j) {
-      double d = h(j, j);
-      for (Eigen::Index k = 0; k < j; ++k) d -= l_(j, k) * l_(j, k);
-      if (!(d > 0.0) || !std::isfinite(d)) return false;
-      const double ljj = std::sqrt(d), inv = 1.0 / ljj;
-      l_(j, j) = ljj;
-      for (Eigen::Index i = j + 1; i < n; ++i) {
-        double v = h(i, j);
-        for (Eigen::Index k = 0; k < j; ++k) v -= l_(i, k) * l_(j, k);
-        l_(i, j) = v * inv;
-      }
-    }
-    ok_ = true;
-    return true;
-  }
-  bool ok() const { return ok_; }
-  const NormalMat& factor() const { return l_; }
-  // L^-1 b (forward substitution).
-  StateVec solve_lower(const StateVec& b) const {
-    const Eigen::Index n = l_.rows();
-    StateVec y(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      double v = b[i];
-      for (Eigen::Index k = 0; k < i; ++k) v -= l_(i, k) * y[k];
-      y[i] = v / l_(i, i);
-    }
-    return y;
-  }
-  // h^-1 b = L^-T L^-1 b.
-  StateVec solve(const StateVec& b) const {
-    StateVec x = solve_lower(b);
-    for (Eigen::Index i = l_.rows() - 1; i >= 0; --i) {
-      double v = x[i];
-      for (Eigen::Index k = i + 1; k < l_.rows(); ++k) v -= l_(k, i) * x[k];
-      x[i] = v / l_(i, i);
-    }
-    return x;
-  }
-
- private:
-  NormalMat l_;
-  bool ok_ = false;
-};
+// The normal equations' Cholesky factor (small_cholesky.hpp).
+using Cholesky = detail::SmallCholesky<WindowEstimator::Prepared::kMaxDim>;
 
 // J^T J of the weighted Jacobian (rows: readings, column-major) as the dot products of its
 // columns, each pair once: with a few columns and a few hundred rows this takes a third of the
@@ -1460,7 +1409,8 @@ WindowEstimator::Result WindowEstimator::update(const WindowProblem& problem, co
 // (in the information metric): from inside the minimum's basin it converges about
 // quadratically, so a step that does not shrink means a start that is not this window's minimum.
 // It stops once the step just taken (and applied) is below track_converged_sigmas: the steps
-// contract by 0.02-0.07 each here (the residuals are not zero), so what is left is ~1e-3 sigma.
+// contract by 0.02-0.07 each in the window benchmark and up to 0.25 in the urban replay (the
+// residuals are not zero), so what is left is ~1e-3 sigma.
 WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& problem, Prepared& prep, const Carried& carried, Result* res) const {
   const int dim = prep.dim();
   StateVec x = state_vector(carried.state, dim);
@@ -1495,7 +1445,10 @@ WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& proble
     // what a step leaves is about step^2 / previous step: a step of 0.022 after one of 0.45
     // leaves ~1e-3, and needs no further linearisation to show it (a third of a typical update's).
     // Only a step below ten times the tolerance is extrapolated so: even at the slowest contraction
-    // seen (0.07) it leaves under 0.7 of the tolerance. The chi-square and cost at its start exceed
+    // seen in the window benchmark (0.07) it leaves under 0.7 of the tolerance. The urban replay's
+    // first steps contract by up to 0.25 (rows beyond the Huber threshold), but its later ones
+    // faster: the step after one that passes came out 2-15 times below step^2 / previous step.
+    // The chi-square and cost at its start exceed
     // the minimum's by the step's square (up to 0.01), which the linear model's decrease removes
     // (below). Three times the tolerance took a third linearisation in half of the windows slid
     // by 0.1 s, for steps of 0.03-0.1 whose next step was below 0.003.

@@ -117,8 +117,9 @@ class WindowEstimator {
     // carried one, each step shorter than the last, at most track_max_linearisations of them.
     // Converged when what the steps leave is below track_converged_sigmas in the window's own
     // information metric: a step (applied) that small, or from the second step on, one below ten
-    // times it whose square over the previous step is (the steps contract by 0.02-0.07 each, so
-    // that is what the applied step leaves); the chi-square is then the linear model's at its end.
+    // times it whose square over the previous step is (the steps contract by 0.02-0.07 each in
+    // the window benchmark, up to 0.25 in the urban replay, so that is about what the applied step
+    // leaves); the chi-square is then the linear model's at its end.
     // The error left is ~1e-3 of the estimate's standard deviation typically, at most ~1e-2.
     // A carried state far out takes more than four steps (3 % of the urban replay's tracked
     // updates, 1 PD); a fallback costs ~20 linearisations.
