@@ -1,6 +1,7 @@
 // Throughput of one vehicle's localization pipeline as LocalizationService runs it: FrameMatcher,
 // then the two-sample and the windowed estimators side by side, on the service's default
-// options; the DDS transport left out (its cost is the latency benchmark's). Input: SUMO's urban
+// options (two_sample:0: the windowed estimator alone, as a service configured with
+// `estimators = {"window"}` runs it, without the baselines); the DDS transport left out (its cost is the latency benchmark's). Input: SUMO's urban
 // scenario (the first 20 s, the bridge's default sensors and noise), recorded once; each
 // iteration replays every vehicle's stream (all beacons, its own photodiode samples) through a
 // fresh pipeline of that vehicle, one after the other on one thread.
@@ -60,13 +61,14 @@ const Recording& urban(sb::FleetKind fleet) {
 
 void BM_ServicePipelineUrban(benchmark::State& state) {
   const Recording& rec = urban(state.range(0) != 0 ? sb::FleetKind::multiface : sb::FleetKind::single);
+  const bool two_sample = state.range(1) != 0;
   vp::EstimatorStats total;
   std::uint64_t matched = 0;
   for (auto _ : state) {
     for (const VehicleConfig& ego : rec.vehicles) {
       vp::FrameMatcher matcher(ego, {}, [](const std::string&) {});
       std::vector<std::unique_ptr<vp::PoseEstimator>> list;
-      list.push_back(std::make_unique<vp::TwoSampleEstimator>());
+      if (two_sample) list.push_back(std::make_unique<vp::TwoSampleEstimator>());
       list.push_back(std::make_unique<vp::WindowPoseEstimator>(ego));
       vp::CompositeEstimator estimator(std::move(list));
       auto feed = [&](const std::vector<vp::MatchedSample>& ms) {
@@ -84,6 +86,13 @@ void BM_ServicePipelineUrban(benchmark::State& state) {
   state.counters["samples"] = benchmark::Counter(static_cast<double>(matched), benchmark::Counter::kIsRate);
   state.counters["vehicles"] = static_cast<double>(rec.vehicles.size());
 }
-BENCHMARK(BM_ServicePipelineUrban)->Arg(0)->Arg(1)->ArgName("multiface")->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_ServicePipelineUrban)
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->ArgNames({"multiface", "two_sample"})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
 
 }  // namespace

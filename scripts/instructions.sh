@@ -10,8 +10,10 @@
 # Markdown table on stdout: the tracked window update (WindowEstimator::update as the localization
 # service runs it: compass and odometry modelled, readings merged per 50 ms) per call, 1 and 3
 # photodiodes, the window slid by one sample and by 0.1 s; and, without --window-only, the whole
-# localization pipeline over the urban replay (CompositeEstimator::add), 1 and 3 photodiodes.
-# About a minute and a half in all on the development machine. Installs valgrind when missing.
+# localization pipeline over the urban replay (CompositeEstimator::add), 1 and 3 photodiodes,
+# with the two-sample baselines (the service's default) and without them (the windowed estimator
+# alone), and per neighbour-update.
+# About three minutes in all on the development machine. Installs valgrind when missing.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$here/build"
@@ -19,7 +21,7 @@ window_only=0
 for a in "$@"; do
   case "$a" in
     --window-only) window_only=1 ;;
-    -h|--help) sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "instructions: unknown option $a" >&2; exit 2 ;;
     *) [ -d "$a" ] || { echo "instructions: no build directory $a" >&2; exit 2; }
        build="$(cd "$a" && pwd)" ;;
@@ -41,8 +43,8 @@ fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# count BENCH FILTER FUNCTION: "instructions calls" of FUNCTION (inclusive) while the benchmark
-# runs, collected only inside FUNCTION.
+# count BENCH FILTER FUNCTION [CALLED]: "instructions calls" of FUNCTION (inclusive) while the
+# benchmark runs, collected only inside FUNCTION; calls are CALLED's when given (called inside it).
 count() {
   local out="$work/callgrind.out"
   rm -f "$out"
@@ -52,7 +54,7 @@ count() {
   local total calls
   total="$(callgrind_annotate "$out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1}')"
   calls="$(callgrind_annotate --inclusive=yes --tree=calling "$out" 2>/dev/null |
-    grep -E ">.*$3\(.*\([0-9,]+x\)" | head -1 | sed -E 's/.*\(([0-9,]+)x\).*/\1/' | tr -d ',')"
+    grep -E ">.*${4:-$3}\(.*\([0-9,]+x\)" | head -1 | sed -E 's/.*\(([0-9,]+)x\).*/\1/' | tr -d ',')"
   echo "${total:-0} ${calls:-0}"
 }
 
@@ -68,9 +70,16 @@ for faces in 0 1; do
   done
 done
 if [ $window_only = 0 ]; then
-  for faces in 0 1; do
-    read -r total _ < <(count "$service_bench" "BM_ServicePipelineUrban/multiface:$faces/iterations:1" \
-      "v2vlp::participants::CompositeEstimator::add")
-    echo "| localization pipeline, urban replay, $([ $faces = 1 ] && echo "3 faces" || echo "1 PD") | $(awk -v t="$total" 'BEGIN {printf "%.3f billion", t / 1e9}') | the whole replay |"
+  for two_sample in 1 0; do
+    for faces in 0 1; do
+      filter="BM_ServicePipelineUrban/multiface:$faces/two_sample:$two_sample/iterations:1"
+      # The neighbour-updates: the benchmark's counter is a rate; here they are the calls of
+      # estimate_window (one per update).
+      read -r total updates < <(count "$service_bench" "$filter" "v2vlp::participants::CompositeEstimator::add" \
+        "v2vlp::participants::WindowPoseEstimator::estimate_window")
+      per=""
+      [ "$updates" -gt 0 ] && per="$(awk -v t="$total" -v u="$updates" 'BEGIN {printf ", %.0f k per neighbour-update", t / u / 1e3}')"
+      echo "| localization pipeline, urban replay, $([ $faces = 1 ] && echo "3 faces" || echo "1 PD"), $([ $two_sample = 1 ] && echo "with the two-sample baselines" || echo "window estimator alone") | $(awk -v t="$total" 'BEGIN {printf "%.3f billion", t / 1e9}')$per | the whole replay |"
+    done
   done
 fi
