@@ -206,14 +206,6 @@ Eigen::Matrix2d small_rot(double a) {
   return (Eigen::Matrix2d() << c, -s, s, c).finished();
 }
 
-// Dot product of the first n entries (n <= 3): the nuisance blocks are tiny and of run-time size.
-template <typename A, typename B>
-double head_dot(const A& a, const B& b, int offset, int n) {
-  double d = 0.0;
-  for (int j = 0; j < n; ++j) d += a[j] * b[offset + j];
-  return d;
-}
-
 // What one evaluation shares between readings: the state's rotation, and each instant's motion
 // with the nuisance states applied (two small rotations per instant, not per reading). Fills the
 // Prepared's scratch: one StateTrig per Prepared at a time.
@@ -230,21 +222,43 @@ struct StateTrig {
     auto& states = p.instant_states;
     states.resize(p.instants.size());
     const int o = 3 + ne, oo = 3 + ne + nn;
+    // The blocks of run-time size (ne, nn, no <= 4) as scalar loops into fixed-size vectors:
+    // Eigen's run-time-size products of them cost about twice these loops.
+    const double* xs = x.data();
     for (std::size_t k = 0; k < p.instants.size(); ++k) {
       const Prepared::Instant& in = p.instants[k];
       Prepared::InstantState& is = states[k];
-      is.base = in.ego_pos;
-      is.r_eps = in.ego_rot_t;
+      double bx = in.ego_pos.x(), by = in.ego_pos.y();
       if (ne > 0) {
-        is.base += in.ego_pos_jac.leftCols(ne) * x.segment(3, ne);
-        is.r_eps = small_rot(-head_dot(in.ego_yaw_jac, x, 3, ne)) * is.r_eps;
+        double turn = 0.0;
+        for (int j = 0; j < ne; ++j) {
+          const double c = xs[3 + j];
+          bx += in.ego_pos_jac(0, j) * c;
+          by += in.ego_pos_jac(1, j) * c;
+          turn += in.ego_yaw_jac[j] * c;
+        }
+        is.r_eps.noalias() = small_rot(-turn) * in.ego_rot_t;
+      } else {
+        is.r_eps = in.ego_rot_t;
       }
-      for (int j = 0; j < no; ++j) is.base -= in.odometry_basis[j] * x.segment<2>(oo + 2 * j);
-      is.r_both = is.r_eps * r_psi;
+      for (int j = 0; j < no; ++j) {
+        const double w = in.odometry_basis[j];
+        bx -= w * xs[oo + 2 * j];
+        by -= w * xs[oo + 2 * j + 1];
+      }
+      is.base = Eigen::Vector2d(bx, by);
+      is.r_both.noalias() = is.r_eps * r_psi;
       if (nn > 0) {
-        is.nb_dyaw = head_dot(in.nb_yaw_jac, x, o, nn);
-        is.nb_shift = in.nb_pos_jac.leftCols(nn) * x.segment(o, nn);
-        is.led_turn = is.r_both * small_rot(is.nb_dyaw);
+        double sx = 0.0, sy = 0.0, dyaw = 0.0;
+        for (int j = 0; j < nn; ++j) {
+          const double c = xs[o + j];
+          sx += in.nb_pos_jac(0, j) * c;
+          sy += in.nb_pos_jac(1, j) * c;
+          dyaw += in.nb_yaw_jac[j] * c;
+        }
+        is.nb_dyaw = dyaw;
+        is.nb_shift = Eigen::Vector2d(sx, sy);
+        is.led_turn.noalias() = is.r_both * small_rot(dyaw);
       } else {
         is.nb_dyaw = 0.0;
         is.nb_shift.setZero();
