@@ -337,6 +337,8 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
   auto beacons_from = [&](std::size_t from, std::vector<BeaconSample>* ego_b, std::vector<BeaconSample>* nb_b) {
     ego_b->clear();
     nb_b->clear();
+    ego_b->reserve(n.instants.size() - from);
+    nb_b->reserve(n.instants.size() - from);
     // A step goes in its beacon's frame when that beacon lies inside the window, where the
     // smoothing polynomial knows the heading: before it, an extrapolated heading would turn it.
     const double start = n.instants[from].time_s - kTimeEpsilon;
@@ -391,6 +393,9 @@ void WindowPoseEstimator::estimate_window(std::uint32_t id, Neighbour& n, std::v
     while (first + 1 < n.instants.size() && n.instants[first].time_s < keep_from - kTimeEpsilon) ++first;
   }
   WindowProblem problem;
+  std::size_t readings = 0;
+  for (std::size_t k = first; k < n.instants.size(); ++k) readings += n.instants[k].readings.size();
+  problem.observations.reserve(readings);
   for (std::size_t k = first; k < n.instants.size(); ++k)
     problem.observations.insert(problem.observations.end(), n.instants[k].readings.begin(), n.instants[k].readings.end());
   if (static_cast<int>(problem.observations.size()) < options_.min_window_readings) {
