@@ -126,6 +126,7 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
   double frame_t = std::numeric_limits<double>::quiet_NaN(), frame_c = 1.0, frame_s = 0.0;
   for (int i = 0; i + 1 < n; ++i) {
     Segment& seg = segments_[i];
+    seg.inv_duration = 1.0 / (times_[i + 1] - times_[i]);
     seg.dpsi = angle_diff(yaws_[i], yaws_[i + 1]);
     half_angle(seg.dpsi, &seg.half_sin, &seg.half_cos);
     // The displacement's frame: the segment's start, or the time it names.
@@ -136,7 +137,7 @@ LocalTrajectory::LocalTrajectory(const std::vector<BeaconSample>& beacons, doubl
       turn_times_[i + 1] = next.displacement_frame_time_s;
       if (!(next.displacement_frame_time_s == frame_t)) {
         frame_t = next.displacement_frame_time_s;
-        const double a = angle_diff(yaw0_, smoothed_yaw(frame_t));
+        const double a = smoothed_offset(frame_t);
         frame_c = std::cos(a);
         frame_s = std::sin(a);
       }
@@ -189,7 +190,7 @@ std::size_t LocalTrajectory::segment_index(double t) const {
 
 LocalTrajectory::PositionJacobian LocalTrajectory::integrated_position_jacobian(double t, std::size_t i) const {
   if (times_.size() == 1) return position_jacobians_[0];
-  const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  const double f = (t - times_[i]) * segments_[i].inv_duration;
   return (1.0 - f) * position_jacobians_[i] + f * position_jacobians_[i + 1];
 }
 
@@ -208,12 +209,14 @@ LocalTrajectory::PoseJacobian LocalTrajectory::relative_pose_jacobian(double t, 
   return jac;
 }
 
-double LocalTrajectory::smoothed_yaw(double t) const {
+double LocalTrajectory::smoothed_offset(double t) const {
   const double x = t - t_ref_;
   double y = 0.0;
   for (int j = static_cast<int>(coeffs_.size()) - 1; j >= 0; --j) y = y * x + coeffs_[j];
-  return wrap_pi(yaw0_ + y);
+  return y;
 }
+
+double LocalTrajectory::smoothed_yaw(double t) const { return wrap_pi(yaw0_ + smoothed_offset(t)); }
 
 // i: the segment [i, i+1] containing t, or the first / last one for extrapolation (segment_index).
 Pose2 LocalTrajectory::integrated_pose(double t, std::size_t i) const {
@@ -230,8 +233,8 @@ Pose2 LocalTrajectory::integrated_pose(double t, std::size_t i) const {
     p.yaw = yaws_[b];
     return p;
   }
-  p.yaw = angle_diff(yaw0_, smoothed_yaw(t));
-  const double f = (t - times_[i]) / (times_[i + 1] - times_[i]);
+  p.yaw = smoothed_offset(t);  // unwrapped like yaws_ (the callers wrap what they return)
+  const double f = (t - times_[i]) * segments_[i].inv_duration;
   // Constant speed and yaw rate over the segment: the centre moves on a circular arc that turns
   // by the heading change dpsi and ends at the measured displacement (the chord). In the chord's
   // frame the point at fraction f is L / (2 sin(dpsi/2)) (sin(dpsi (f - 1/2)) + sin(dpsi/2),

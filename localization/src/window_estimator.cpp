@@ -291,25 +291,35 @@ struct RowPoint {
   const Eigen::Vector2d v = is.r_eps * u - r.pd_mount;            // PD -> LED at t_k
   const Eigen::Vector2d led_dir = is.led_turn * pt.led_dir_in_nb_ref;
   const double d2 = v.squaredNorm();
-  const double d = std::sqrt(d2);
+  if (!(d2 > 0.0)) {
+    if (grad) grad->setZero(st.x.size());
+    return r.n;
+  }
+  // Reciprocals once: a division costs several multiplications' time, and a point took a dozen.
+  const double inv_d2 = 1.0 / d2, inv_d = std::sqrt(inv_d2);
   // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v.
-  const double c_th = r.pd_dir.dot(v) / d, s_th = (r.pd_dir.x() * v.y() - r.pd_dir.y() * v.x()) / d;
-  const double c_ph = -led_dir.dot(v) / d, s_ph = (led_dir.y() * v.x() - led_dir.x() * v.y()) / d;
-  if (!(d2 > 0.0) || !(c_ph > 0.0) || !(c_th > r.cos_fov)) {
+  const double c_th = r.pd_dir.dot(v) * inv_d;
+  const double c_ph = -led_dir.dot(v) * inv_d;
+  if (!(c_ph > 0.0) || !(c_th > r.cos_fov)) {
     if (grad) grad->setZero(st.x.size());
     return r.n;
   }
   // exp(m ln c) rather than pow: a quarter fewer instructions (1-2 % of a window update), and
   // within ~1e-15 relative for the orders and angles here (c_ph in (0, 1]).
-  const double q = r.k * std::exp(r.m * std::log(c_ph)) * c_th / d2;
+  const double q = r.k * std::exp(r.m * std::log(c_ph)) * c_th * inv_d2;
   if (grad) {
     grad->resize(st.x.size());
     const auto& in = p.instants[static_cast<std::size_t>(pt.instant)];
     // d ln q / d bearing = -m tan(phi) - tan(theta); d ln q / d led_yaw = m tan(phi);
     // d ln q / d v (through the range) = -2 v / d^2; d bearing / d v = (-v_y, v_x) / d^2.
-    const double tp = s_ph / c_ph, tt = s_th / c_th;
-    const Eigen::Vector2d dbearing(-v.y() / d2, v.x() / d2);
-    const Eigen::RowVector2d dq_dv = q * ((-r.m * tp - tt) * dbearing - 2.0 * v / d2).transpose();
+    // tan = sin / cos with the 1 / d of both cancelled (the cross product over the dot product),
+    // both over one division.
+    const double cos_ph_d = -led_dir.dot(v), cos_th_d = r.pd_dir.dot(v);
+    const double inv_both = 1.0 / (cos_ph_d * cos_th_d);
+    const double tp = (led_dir.y() * v.x() - led_dir.x() * v.y()) * cos_th_d * inv_both;
+    const double tt = (r.pd_dir.x() * v.y() - r.pd_dir.y() * v.x()) * cos_ph_d * inv_both;
+    const Eigen::Vector2d dbearing(-v.y() * inv_d2, v.x() * inv_d2);
+    const Eigen::RowVector2d dq_dv = q * ((-r.m * tp - tt) * dbearing - (2.0 * inv_d2) * v).transpose();
     const double dq_dled_yaw = q * r.m * tp;  // the LED's boresight in the ego frame at t_k
     const Eigen::RowVector2d dq_du = dq_dv * is.r_eps;
     grad->head<2>() = dq_du;
@@ -583,7 +593,7 @@ NormalMat information(const WindowEstimator::Prepared& p, const StateVec& x) {
   for (Eigen::Index i = 0; i < m; ++i) {
     const auto& r = p.rows[static_cast<std::size_t>(i)];
     predict_row(p, r, st, &g);
-    jac.row(i) = g / r.sigma;
+    jac.row(i) = g * (1.0 / r.sigma);  // one division, not one per column
   }
   return gram(jac);
 }
@@ -626,12 +636,13 @@ void track_linearise(WindowEstimator::Prepared& p, const StateVec& x, double hub
       r.sigma = row_sigma_with_remainder(r, remainder, g);
       log_det += 2.0 * std::log(r.sigma / r.sigma_reading);
     }
-    const double e = (predicted - r.z) / r.sigma;
+    const double inv_sigma = 1.0 / r.sigma;  // one division, not one per column
+    const double e = (predicted - r.z) * inv_sigma;
     chi2 += e * e;
     double rr;
     robust(e, huber, &rr, &scale[i]);
     robust_rows = robust_rows || scale[i] != 1.0;
-    jac.row(i) = g / r.sigma;
+    jac.row(i) = g * inv_sigma;
     res[i] = scale[i] * rr;  // d(rr)/dx = scale de/dx: the robust gradient is J^T (scale rr)
   }
   out->information = gram(jac);

@@ -82,8 +82,10 @@ class LocalTrajectory {
   struct Segment {
     Eigen::Matrix2d chord_rotation;  // chord direction (x axis along the chord)
     double length = 0.0, dpsi = 0.0;
+    double inv_duration = 0.0;  // 1 / (t_{i+1} - t_i): a query's fraction of it without a division
     double half_sin = 0.0, half_cos = 0.0;  // sin, cos of dpsi / 2
   };
+  double smoothed_offset(double t) const;  // smoothed yaw - yaw0_, unwrapped (the polynomial's value)
   std::size_t segment_index(double t) const;  // i of the segment [i, i+1] holding t (or nearest)
   Pose2 integrated_pose(double t) const { return integrated_pose(t, segment_index(t)); }  // in the frame of the first beacon's smoothed pose
   Pose2 integrated_pose(double t, std::size_t segment) const;
