@@ -34,6 +34,8 @@ const WindowPoseEstimatorOptions& validated(const WindowPoseEstimatorOptions& o)
   if (!(o.bias_learning_max_chi2_sigmas > 0.0))  // infinite: every window is learnt from
     throw std::invalid_argument("WindowPoseEstimatorOptions.bias_learning_max_chi2_sigmas must be > 0");
   positive(o.max_position_sigma_m, "max_position_sigma_m");
+  if (!(std::isfinite(o.covariance_chi2_allowance_sigmas) && o.covariance_chi2_allowance_sigmas >= 0.0))
+    throw std::invalid_argument("WindowPoseEstimatorOptions.covariance_chi2_allowance_sigmas must be finite and >= 0");
   if (!(std::isfinite(o.warm_start_max_age_s) && o.warm_start_max_age_s >= 0.0))
     throw std::invalid_argument("WindowPoseEstimatorOptions.warm_start_max_age_s must be finite and >= 0");
   if (o.min_window_readings < 1) throw std::invalid_argument("WindowPoseEstimatorOptions.min_window_readings must be >= 1");
@@ -298,9 +300,15 @@ bool WindowPoseEstimator::accept(const WindowEstimator::Result& r, const char* m
     ++stats_.poor_fit;
     return false;
   }
+  const double dof = r.degrees_of_freedom;
+  const double variance_factor =
+      options_.scale_covariance_by_chi2 && dof > 0.0
+          ? std::max(1.0, (r.chi2 - options_.covariance_chi2_allowance_sigmas * std::sqrt(2.0 * dof)) / dof)
+          : 1.0;
+  const Eigen::Matrix3d covariance = variance_factor * r.covariance;
   // The worst axis of the position covariance: readings near the noise floor fit a pose 100 m
   // away about as well as the true one, and say so through a covariance of metres.
-  if (!(worst_position_sigma(r.covariance) <= options_.max_position_sigma_m)) {
+  if (!(worst_position_sigma(covariance) <= options_.max_position_sigma_m)) {
     ++stats_.uncertain;
     return false;
   }
@@ -310,7 +318,7 @@ bool WindowPoseEstimator::accept(const WindowEstimator::Result& r, const char* m
   e.neighbour_station_id = neighbour;
   e.position_body = r.state.position;
   e.relative_yaw = wrap_pi(r.state.heading);
-  e.covariance = r.covariance.topLeftCorner<2, 2>();
+  e.covariance = covariance.topLeftCorner<2, 2>();
   e.method = method;
   e.candidates = 1 + static_cast<int>(r.alternatives.size());
   e.status = r.status == WindowEstimator::Status::ok ? "ok" : "ambiguous";

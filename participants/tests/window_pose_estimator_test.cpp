@@ -151,6 +151,45 @@ TEST(WindowPoseEstimator, WithNightShotNoiseTheWindowErrorIsConsistentWithItsRep
   }
 }
 
+// A receiver noisier than its model: the readings are drawn with 5 symbols averaged where the
+// model assumes 12, so their variance is 12 / 5 = 2.4 times the model's. The fits' chi-square per
+// degree of freedom is then ~2.4 (below the publication gate of 4), and their errors' variance
+// 2.4 times the fits' own covariance: unscaled, the mean NEES would be ~2 x 2.4 = 4.8 (measured
+// 4.9 multiface, 3.6 single, whose fits also rest on the compass prior, which the misweight does
+// not touch). The published covariance is scaled by the variance factor's lower bound (2.4 -
+// 2 sqrt(2 / dof) = 2.1-2.3 at the windows' 40-175 degrees of freedom): measured 2.2 and 1.7.
+// The band is the night-shot test's; the same draws without the scaling must fall above it,
+// which shows the noise is misweighted enough for the band to tell.
+TEST(WindowPoseEstimator, AReceiverNoisierThanItsModelPublishesItsCovarianceScaledByTheChiSquare) {
+  constexpr double kNeesLow = 1.2, kNeesHigh = 3.0;
+  constexpr double kCompassWhite = 0.0, kCompassBias = 0.008726646259971648;  // 0.5 deg
+  constexpr int kSimulatedSymbols = 5;
+  ShotThermalParams noise = WindowPoseEstimatorOptions::default_receiver_noise();
+  ASSERT_EQ(noise.averaged_symbols, 12);
+  noise.averaged_symbols = kSimulatedSymbols;
+  for (const bool multiface : {false, true}) {
+    Rng rng(multiface ? 87 : 88);
+    Nees scaled, unscaled;
+    for (int scene = 0; scene < 60; ++scene) {
+      auto [ego, leader] = random_pair(rng, multiface);
+      WindowPoseEstimatorOptions o;
+      o.snapshot = false;
+      WindowPoseEstimator with(ego.config, o);
+      o.scale_covariance_by_chi2 = false;
+      WindowPoseEstimator without(ego.config, o);
+      Rng again = rng;  // the same readings for both
+      scaled.add_one_per_second(run(ego, {leader}, 3.05, with, &rng, &noise, kCompassWhite, kCompassBias), ego, leader);
+      unscaled.add_one_per_second(run(ego, {leader}, 3.05, without, &again, &noise, kCompassWhite, kCompassBias), ego, leader);
+    }
+    const std::string what = multiface ? "multiface" : "single";
+    scaled.expect_mean_within(kNeesLow, kNeesHigh, 100, what);
+    ASSERT_GT(unscaled.n, 0);
+    const double unscaled_mean = unscaled.sum / unscaled.n;
+    ::testing::Test::RecordProperty("mean_nees_unscaled_" + what, std::to_string(unscaled_mean));
+    EXPECT_GT(unscaled_mean, kNeesHigh) << what << ": unscaled, the misweight must show";
+  }
+}
+
 // At highway speed the compass's white noise enters the odometry too: the matcher turns each
 // beacon interval's displacement into world axes with the earlier beacon's reading, and the
 // window must turn a step back with that same reading (MatchedSample::*_odometry_frame_*). With
@@ -687,6 +726,12 @@ TEST(WindowPoseEstimator, InvalidOptionsThrowNamingTheField) {
   o = {};
   o.bias_learning_max_chi2_sigmas = std::numeric_limits<double>::infinity();  // learns from every window
   EXPECT_NO_THROW(WindowPoseEstimator(ego, o));
+  o = {};
+  o.covariance_chi2_allowance_sigmas = std::numeric_limits<double>::quiet_NaN();
+  expect_throw(o, "covariance_chi2_allowance_sigmas");
+  o = {};
+  o.covariance_chi2_allowance_sigmas = -1.0;
+  expect_throw(o, "covariance_chi2_allowance_sigmas");
   o = {};
   o.receiver_noise.bandwidth_hz = -1.0;
   expect_throw(o, "bandwidth");

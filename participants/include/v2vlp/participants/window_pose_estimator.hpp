@@ -115,6 +115,18 @@ struct WindowPoseEstimatorOptions {
   // the default fan, and a final fit this poor is not published (poor_fit). With correct weights
   // the statistic is ~1 +- sqrt(2/dof); 4 is far outside that for any window of >= 10 readings.
   double max_chi2_per_dof = 4.0;
+  // The published covariance is the fit's, scaled by the variance factor a posteriori (chi-square
+  // per degree of freedom) when the readings show it above 1: the fit's covariance holds when the
+  // readings scatter as the noise model says, and a window whose readings scatter more (a turn
+  // the heading polynomials follow poorly, a queue's odometry walk) is that much less certain
+  // than it claims. The factor is its lower bound (chi2 - k sqrt(2 dof)) / dof with k =
+  // covariance_chi2_allowance_sigmas, at least 1: with the right model the chi-square exceeds
+  // its expectation by k = 2 of its standard deviations in ~2 % of windows, so a fit the model
+  // explains keeps its covariance (scaled by the ratio itself, at a snapshot's few degrees of
+  // freedom the noise alone inflated it: 5.0 -> 3.5 % of the urban demo's snapshot poses outside
+  // their 95 % ellipse). false: the fit's covariance as it is.
+  bool scale_covariance_by_chi2 = true;
+  double covariance_chi2_allowance_sigmas = 2.0;
   // A pose whose position standard deviation along its worst axis exceeds this is no fix: not
   // published (counted as uncertain). A lane is 3.5 m wide; beyond 1 m the pose cannot say which
   // lane the neighbour drives in, and the fit is usually a far basin of noise-floor readings.
