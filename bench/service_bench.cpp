@@ -1,10 +1,11 @@
 // Throughput of one vehicle's localization pipeline as LocalizationService runs it: FrameMatcher,
 // then the two-sample and the windowed estimators side by side, on the service's default
 // options (two_sample:0: the windowed estimator alone, as a service configured with
-// `estimators = {"window"}` runs it, without the baselines); the DDS transport left out (its cost is the latency benchmark's). Input: SUMO's urban
-// scenario (the first 20 s, the bridge's default sensors and noise), recorded once; each
-// iteration replays every vehicle's stream (all beacons, its own photodiode samples) through a
-// fresh pipeline of that vehicle, one after the other on one thread.
+// `estimators = {"window"}` runs it, without the baselines); the DDS transport left out (its
+// cost is the latency benchmark's). Input: SUMO's urban scenario (the first 20 s, the bridge's
+// default sensors and noise), recorded once; each iteration replays every vehicle's stream (all
+// beacons, its own photodiode samples) through a fresh pipeline of that vehicle, one after the
+// other on one thread.
 //
 // Counters per second of CPU time: neighbour_updates (one neighbour's estimate renewed: its
 // window fit and its snapshot, at most 10 Hz per neighbour) and samples (photodiode samples

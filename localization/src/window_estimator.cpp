@@ -269,8 +269,8 @@ struct StateTrig {
 };
 
 // Predicted reading of one row at a state, and optionally its gradient. Angles are handled as
-// dot and cross products (cos and sin of phi and theta) so that a reading costs one pow and no
-// other transcendental. Outside the admissible angles the model gives the noise offset N and a
+// dot and cross products (cos and sin of phi and theta) so that a reading costs one exp and one
+// log and no other transcendental. Outside the admissible angles the model gives the noise offset N and a
 // zero gradient.
 // One point of a row: its instant and the LED's geometry there.
 struct RowPoint {
@@ -297,9 +297,10 @@ struct RowPoint {
   }
   // Reciprocals once: a division costs several multiplications' time, and a point took a dozen.
   const double inv_d2 = 1.0 / d2, inv_d = std::sqrt(inv_d2);
-  // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v.
-  const double c_th = r.pd_dir.dot(v) * inv_d;
-  const double c_ph = -led_dir.dot(v) * inv_d;
+  // theta: from the photodiode's boresight to v; phi: from the LED's boresight to -v. Their
+  // cosines times d, then the cosines.
+  const double cos_th_d = r.pd_dir.dot(v), cos_ph_d = -led_dir.dot(v);
+  const double c_th = cos_th_d * inv_d, c_ph = cos_ph_d * inv_d;
   if (!(c_ph > 0.0) || !(c_th > r.cos_fov)) {
     if (grad) grad->setZero(st.x.size());
     return r.n;
@@ -314,7 +315,6 @@ struct RowPoint {
     // d ln q / d v (through the range) = -2 v / d^2; d bearing / d v = (-v_y, v_x) / d^2.
     // tan = sin / cos with the 1 / d of both cancelled (the cross product over the dot product),
     // both over one division.
-    const double cos_ph_d = -led_dir.dot(v), cos_th_d = r.pd_dir.dot(v);
     const double inv_both = 1.0 / (cos_ph_d * cos_th_d);
     const double tp = (led_dir.y() * v.x() - led_dir.x() * v.y()) * cos_th_d * inv_both;
     const double tt = (r.pd_dir.x() * v.y() - r.pd_dir.y() * v.x()) * cos_ph_d * inv_both;
@@ -1473,9 +1473,8 @@ WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& proble
     // seen in the window benchmark (0.07) it leaves under 0.7 of the tolerance. The urban replay's
     // first steps contract by up to 0.25 (rows beyond the Huber threshold), but its later ones
     // faster: the step after one that passes came out 2-15 times below step^2 / previous step.
-    // The chi-square and cost at its start exceed
-    // the minimum's by the step's square (up to 0.01), which the linear model's decrease removes
-    // (below). Three times the tolerance took a third linearisation in half of the windows slid
+    // The chi-square and cost at its start exceed the minimum's by the step's square (up to
+    // 0.01), which the linear model's decrease removes (below). Three times the tolerance took a third linearisation in half of the windows slid
     // by 0.1 s, for steps of 0.03-0.1 whose next step was below 0.003.
     x += delta;
     const double tol = options_.track_converged_sigmas;
