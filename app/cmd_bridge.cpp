@@ -65,6 +65,9 @@ int run_bridge(int argc, char** argv) {
       ("fleet", po::value(&fleet)->default_value("single"), "sensors: single | multiface")
       ("beacon-hz", po::value<double>()->default_value(20.0), "beacon rate per vehicle [Hz]")
       ("sample-hz", po::value<double>()->default_value(100.0), "photodiode sample rate [Hz]")
+      ("unaligned-clocks",
+       "each vehicle beacons at a phase of its own (unsynchronised clocks) instead of on one tick "
+       "with the photodiode samples")
       ("day", "daylight background noise")
       ("night", "night background noise (default)")
       ("attenuation-db-per-m", po::value(&attenuation)->default_value(0.0), "rain/fog extinction [dB/m]")
@@ -102,6 +105,7 @@ int run_bridge(int argc, char** argv) {
   config.fleet = sb::parse_fleet_kind(fleet);
   config.beacon_period_s = 1.0 / positive(vm, "beacon-hz");
   config.sample_period_s = 1.0 / positive(vm, "sample-hz");
+  config.unaligned_beacon_clocks = vm.count("unaligned-clocks") > 0;
   config.optics.lighting = vm.count("day") ? sb::Lighting::day : sb::Lighting::night;
   config.optics.attenuation_db_per_m = attenuation;
   config.seed = static_cast<std::uint64_t>(seed);

@@ -85,6 +85,7 @@ struct Settings {
   sb::Lighting lighting = sb::Lighting::night;
   long seed = 1;
   double drop = 0.0;  // radio loss of beacons and samples on their way to the localizers
+  bool unaligned_clocks = false;  // BridgeConfig::unaligned_beacon_clocks
 };
 
 struct RunOutcome {
@@ -108,6 +109,7 @@ RunOutcome run_one(const RunSpec& spec, const Settings& settings) {
   config.fleet = sb::parse_fleet_kind(spec.fleet);
   config.optics.lighting = settings.lighting;
   config.seed = static_cast<std::uint64_t>(settings.seed);
+  config.unaligned_beacon_clocks = settings.unaligned_clocks;
   if (!spec.lights.empty()) config.fixed_lights = v2vlp::io::read_light_map_file(spec.lights).lights;
 
   // Sinks before the bridge, so that the bridge goes first; the participant outlives them all.
@@ -296,6 +298,9 @@ int run_demo(int argc, char** argv) {
       ("drop", po::value(&settings.drop)->default_value(settings.drop),
        "lose each beacon and photodiode sample on its way to the localizers with this probability, "
        "in [0, 1) (radio loss; truth, links and replay files keep everything)")
+      ("unaligned-clocks",
+       "each vehicle beacons at a phase of its own (unsynchronised clocks) instead of on one tick "
+       "with the photodiode samples")
       ("scenarios-dir", po::value(&scenarios_dir), "where <name>/<name>.sumocfg are (default: found next to the executable)")
       ("jobs,j", po::value(&jobs)->default_value(jobs), "runs at the same time (child processes)")
       ("no-plots", "write report.json and report.md only");
@@ -313,6 +318,7 @@ int run_demo(int argc, char** argv) {
     throw std::invalid_argument("--duration must be finite and > 0");
   if (vm.count("day")) settings.lighting = sb::Lighting::day;
   if (!(settings.drop >= 0.0 && settings.drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
+  settings.unaligned_clocks = vm.count("unaligned-clocks") > 0;
 
   std::vector<std::string> scenarios;
   if (scenario == "all") {
@@ -356,6 +362,7 @@ int run_demo(int argc, char** argv) {
                                        std::to_string(settings.seed), "--scenarios-dir", dir, "--run-only"};
     if (settings.lighting == sb::Lighting::day) common.push_back("--day");
     if (settings.drop > 0.0) common.insert(common.end(), {"--drop", std::to_string(settings.drop)});
+    if (settings.unaligned_clocks) common.push_back("--unaligned-clocks");
     if (profiles) common.insert(common.end(), {"--profiles", *profiles});
     finished = run_children(specs, common, jobs);
   } else {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -76,6 +78,9 @@ struct VehicleState {
   Eigen::Vector2d odometer = Eigen::Vector2d::Zero();
   double odometer_variance = 0.0;
   std::uint32_t odometer_epoch = 0;
+  // Its beacons at next_beacon_tick * period + beacon_phase_s (BridgeConfig::unaligned_beacon_clocks).
+  double beacon_phase_s = 0.0;
+  std::uint64_t next_beacon_tick = 0;
 
   VehicleState(Rng r, const CompassNoise& c, Rng g, const GnssNoiseParams& gp)
       : rng(std::move(r)), compass(c), gnss_rng(std::move(g)), gnss(gp, gnss_rng) {}
@@ -84,6 +89,7 @@ struct VehicleState {
 // One stream per (seed, station, sensor); the salt tells the streams apart.
 constexpr std::uint32_t kSensorsSalt = 0x76326c70u;  // compass, odometry, photodiodes
 constexpr std::uint32_t kGnssSalt = 0x676e7373u;     // GNSS
+constexpr std::uint32_t kClockSalt = 0x636c6f63u;    // the beacon clock's phase
 
 Rng vehicle_rng(std::uint64_t seed, std::uint32_t station_id, std::uint32_t salt) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), station_id, salt};
@@ -106,14 +112,13 @@ struct Bridge::Impl {
   std::map<std::string, std::uint32_t> station_ids;
   std::map<std::string, VehicleState> vehicles;  // on the network or teleporting
   std::uint32_t next_station_id;
-  std::uint64_t next_beacon_tick = 0, next_sample_tick = 0;
+  std::uint64_t next_sample_tick = 0;
   BridgeCounters counters;
 
   Impl(TrafficSimulation& t, const BridgeConfig& c)
       : traffic(t), config(c), optics(c.optics),
         odometry(c.odometry_speed_sigma_mps, c.odometry_accel_density), next_station_id(c.first_station_id) {
     const double t0 = traffic.time_s();
-    next_beacon_tick = first_tick_after(t0, config.beacon_period_s);
     next_sample_tick = first_tick_after(t0, config.sample_period_s);
   }
 
@@ -122,7 +127,9 @@ struct Bridge::Impl {
     for (BridgeSink* s : sinks) f(*s);
   }
 
-  VehicleState& appear(const std::string& id, const VehicleDescription& d, double time) {
+  // time: when it appears; after: the start of that step (its first beacon is the first of its
+  // ticks after that, as the sample ticks are).
+  VehicleState& appear(const std::string& id, const VehicleDescription& d, double time, double after) {
     const std::uint32_t station = next_station_id++;
     station_ids[id] = station;
     Rng rng = vehicle_rng(config.seed, station, kSensorsSalt);
@@ -130,6 +137,11 @@ struct Bridge::Impl {
     VehicleState& v = vehicles.emplace(id, VehicleState(std::move(rng), compass, vehicle_rng(config.seed, station, kGnssSalt),
                                                         config.gnss)).first->second;
     v.station_id = station;
+    if (config.unaligned_beacon_clocks) {
+      Rng clock = vehicle_rng(config.seed, station, kClockSalt);
+      v.beacon_phase_s = std::uniform_real_distribution<double>(0.0, config.beacon_period_s)(clock);
+    }
+    v.next_beacon_tick = first_tick_after(after - v.beacon_phase_s, config.beacon_period_s);
     v.description = d;
     v.config = config.vehicle_config ? config.vehicle_config(d, station) : default_vehicle_config(config.fleet, d, station);
     v.config.station_id = station;
@@ -160,9 +172,16 @@ struct Bridge::Impl {
     return true;
   }
 
+  static double next_beacon_time(const VehicleState& v, double period) {
+    return static_cast<double>(v.next_beacon_tick) * period + v.beacon_phase_s;
+  }
+
+  // The beacons of every vehicle whose clock ticks at s (all of them with aligned clocks).
   void beacons_at(double s, double t_prev, double t) {
     const double white = deg_to_rad(config.compass_white_sigma_deg), bias = deg_to_rad(config.compass_bias_sigma_deg);
     for (auto& [id, v] : vehicles) {
+      if (next_beacon_time(v, config.beacon_period_s) > s + kTickSlackS) continue;
+      ++v.next_beacon_tick;
       Pose2 pose;
       double speed = 0.0, yaw_rate = 0.0;
       if (v.teleporting || !state_at(v, s, t_prev, t, pose, speed, yaw_rate)) continue;
@@ -262,7 +281,7 @@ struct Bridge::Impl {
     for (const VehicleKinematics& k : ts.vehicles) {
       seen.insert(k.sumo_id);
       auto it = vehicles.find(k.sumo_id);
-      VehicleState& v = it != vehicles.end() ? it->second : appear(k.sumo_id, described.at(k.sumo_id), t);
+      VehicleState& v = it != vehicles.end() ? it->second : appear(k.sumo_id, described.at(k.sumo_id), t, t_prev);
       const Pose2 pose = sumo_to_centre_pose({k.front_x_m, k.front_y_m}, k.angle_deg, v.config.length_m);
       const bool continuous = v.present && !v.teleporting && ended.count(k.sumo_id) == 0;
       v.has_prev = continuous;
@@ -289,13 +308,13 @@ struct Bridge::Impl {
 
     // Beacons and samples in time order over (t_prev, t]; a beacon first when both fall together.
     for (;;) {
-      const double tb = static_cast<double>(next_beacon_tick) * config.beacon_period_s;
+      double tb = std::numeric_limits<double>::infinity();
+      for (const auto& [id, v] : vehicles) tb = std::min(tb, next_beacon_time(v, config.beacon_period_s));
       const double tp = static_cast<double>(next_sample_tick) * config.sample_period_s;
       const double next = std::min(tb, tp);
       if (next > t + kTickSlackS) break;
       if (tb <= tp + kTickSlackS && tb <= t + kTickSlackS) {
         beacons_at(tb, t_prev, t);
-        ++next_beacon_tick;
         continue;
       }
       samples_at(tp, t_prev, t);

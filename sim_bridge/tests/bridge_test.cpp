@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -79,8 +80,15 @@ struct Recorder : BridgeSink {
   void on_gnss_fix(const GnssFix& f) override { fixes.push_back(f); }
   void on_vehicle_appeared(const VehicleAppeared& e) override { appeared.push_back(e); log.push_back("appeared"); }
   void on_vehicle_disappeared(const VehicleDisappeared& e) override { disappeared.push_back(e); log.push_back("disappeared"); }
-  void on_beacon(const Beacon& b) override { beacons.push_back(b); }
-  void on_photodiode_sample(const PhotodiodeSample& s) override { samples.push_back(s); }
+  std::vector<double> stream_times;  // beacons' and samples' times, in the order they came
+  void on_beacon(const Beacon& b) override {
+    beacons.push_back(b);
+    stream_times.push_back(b.time_s);
+  }
+  void on_photodiode_sample(const PhotodiodeSample& s) override {
+    samples.push_back(s);
+    stream_times.push_back(s.time_s);
+  }
   void on_ground_truth(const GroundTruth& g) override { truth.push_back(g); }
 };
 
@@ -233,6 +241,59 @@ TEST(Bridge, SamplesAt100HzBetweenStepsWithPosesInterpolated) {
   // Both vehicles appear at 0.05 s: samples at 0.05, 0.06, ..., 1.00 (96 ticks) per tail light.
   EXPECT_EQ(tail_light_samples[0], 96);
   EXPECT_EQ(tail_light_samples[1], 96);
+}
+
+// Unsynchronised clocks: each vehicle beacons every period at a phase of its own (drawn per
+// station from the seed: the same run repeats), between the photodiode samples, in time order
+// with them; aligned clocks put every beacon on the samples' tick.
+TEST(Bridge, UnalignedClocksGiveEachVehicleItsOwnBeaconPhase) {
+  const auto run = [](bool unaligned, std::uint64_t seed) {
+    ScriptedTraffic traffic;
+    for (int i = 0; i < 6; ++i) traffic.motions["car" + std::to_string(i)] = straight(10.0 * i, 0.0, 0.0, 10.0);
+    BridgeConfig cfg = noiseless();
+    cfg.unaligned_beacon_clocks = unaligned;
+    cfg.seed = seed;
+    Bridge bridge(traffic, cfg);
+    Recorder rec;
+    bridge.add_sink(rec);
+    bridge.run_until(2.0);
+    return rec;
+  };
+  const auto phases = [](const Recorder& rec, double period) {
+    std::map<std::uint32_t, std::vector<double>> times;
+    for (const auto& b : rec.beacons) times[b.station_id].push_back(b.time_s);
+    std::map<std::uint32_t, double> phase;
+    for (const auto& [station, t] : times) {
+      EXPECT_GE(t.size(), 38u) << station;  // 2 s at 20 Hz, from the first step on
+      for (std::size_t i = 1; i < t.size(); ++i) EXPECT_NEAR(t[i] - t[i - 1], period, 1e-9) << station;
+      phase[station] = t.front() - period * std::floor(t.front() / period + 1e-9);
+    }
+    return phase;
+  };
+  const double period = BridgeConfig{}.beacon_period_s;
+  const auto aligned = phases(run(false, 1), period);
+  for (const auto& [station, ph] : aligned) EXPECT_NEAR(ph, 0.0, 1e-9) << station;
+
+  const Recorder unaligned_run = run(true, 1);
+  const auto unaligned = phases(unaligned_run, period);
+  ASSERT_EQ(unaligned.size(), 6u);
+  std::set<long> distinct;
+  for (const auto& [station, ph] : unaligned) {
+    EXPECT_GE(ph, 0.0);
+    EXPECT_LT(ph, period);
+    distinct.insert(std::lround(ph * 1e6));
+  }
+  EXPECT_EQ(distinct.size(), 6u) << "six clocks, six phases";
+  EXPECT_EQ(phases(run(true, 1), period), unaligned) << "the phases repeat with the seed";
+  EXPECT_NE(phases(run(true, 2), period), unaligned) << "and change with it";
+  // Samples stay on their 100 Hz tick, beacons fall between them, and the stream keeps time order.
+  for (const auto& smp : unaligned_run.samples) EXPECT_NEAR(std::remainder(smp.time_s, 0.01), 0.0, 1e-9);
+  const auto off_tick = std::count_if(unaligned_run.beacons.begin(), unaligned_run.beacons.end(),
+                                      [](const Beacon& b) { return std::abs(std::remainder(b.time_s, 0.01)) > 1e-6; });
+  EXPECT_GT(off_tick, 0);
+  ASSERT_FALSE(unaligned_run.stream_times.empty());
+  for (std::size_t i = 1; i < unaligned_run.stream_times.size(); ++i)
+    EXPECT_GE(unaligned_run.stream_times[i], unaligned_run.stream_times[i - 1]) << i;
 }
 
 TEST(Bridge, MakesOneGnssFixPerBeaconAtTheTruePositionWhenNoiseless) {

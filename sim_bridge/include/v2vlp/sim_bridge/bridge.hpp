@@ -102,6 +102,12 @@ class BridgeSink {
 
 struct BridgeConfig {
   double beacon_period_s = 0.05;     // 20 Hz
+  // Each vehicle's beacons at a phase of its own, drawn once per vehicle (uniform over one beacon
+  // period, from a stream of its own), as unsynchronised clocks on real vehicles: a neighbour's
+  // beacons then fall between the receiver's own and between its photodiode samples, which the
+  // localization service bridges. false: every vehicle beacons on one tick, aligned with the
+  // samples.
+  bool unaligned_beacon_clocks = false;
   double sample_period_s = 0.01;     // 100 Hz photodiode samples (poses interpolated between steps)
   FleetKind fleet = FleetKind::single;
   OpticsConfig optics;
