@@ -5,7 +5,8 @@
 // cost is the latency benchmark's). Input: SUMO's urban scenario (the first 20 s, the bridge's
 // default sensors and noise), recorded once; each iteration replays every vehicle's stream (all
 // beacons, its own photodiode samples) through a fresh pipeline of that vehicle, one after the
-// other on one thread.
+// other on one thread. unaligned:1 records the scenario with every vehicle's beacons at a phase
+// of its own (BridgeConfig::unaligned_beacon_clocks), as on real cars.
 //
 // Counters per second of CPU time: neighbour_updates (one neighbour's estimate renewed: its
 // window fit and its snapshot, at most 10 Hz per neighbour) and samples (photodiode samples
@@ -15,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -43,9 +45,9 @@ struct Recording final : sb::BridgeSink {
   }
 };
 
-const Recording& urban(sb::FleetKind fleet) {
-  static std::map<sb::FleetKind, std::unique_ptr<Recording>> cache;
-  auto& r = cache[fleet];
+const Recording& urban(sb::FleetKind fleet, bool unaligned_clocks) {
+  static std::map<std::pair<sb::FleetKind, bool>, std::unique_ptr<Recording>> cache;
+  auto& r = cache[{fleet, unaligned_clocks}];
   if (!r) {
     r = std::make_unique<Recording>();
     sb::LibsumoOptions o;
@@ -53,6 +55,7 @@ const Recording& urban(sb::FleetKind fleet) {
     auto sumo = sb::make_libsumo_simulation(o);
     sb::BridgeConfig config;
     config.fleet = fleet;
+    config.unaligned_beacon_clocks = unaligned_clocks;
     sb::Bridge bridge(*sumo, config);
     bridge.add_sink(*r);
     bridge.run_until(20.0);
@@ -61,7 +64,7 @@ const Recording& urban(sb::FleetKind fleet) {
 }
 
 void BM_ServicePipelineUrban(benchmark::State& state) {
-  const Recording& rec = urban(state.range(0) != 0 ? sb::FleetKind::multiface : sb::FleetKind::single);
+  const Recording& rec = urban(state.range(0) != 0 ? sb::FleetKind::multiface : sb::FleetKind::single, state.range(2) != 0);
   const bool two_sample = state.range(1) != 0;
   vp::EstimatorStats total;
   std::uint64_t matched = 0;
@@ -88,11 +91,15 @@ void BM_ServicePipelineUrban(benchmark::State& state) {
   state.counters["vehicles"] = static_cast<double>(rec.vehicles.size());
 }
 BENCHMARK(BM_ServicePipelineUrban)
-    ->Args({0, 1})
-    ->Args({1, 1})
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->ArgNames({"multiface", "two_sample"})
+    ->Args({0, 1, 0})
+    ->Args({1, 1, 0})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    // Each vehicle's beacons at a phase of its own (BridgeConfig::unaligned_beacon_clocks): the
+    // service bridges the steps that cross a neighbour's beacon.
+    ->Args({0, 1, 1})
+    ->Args({0, 0, 1})
+    ->ArgNames({"multiface", "two_sample", "unaligned"})
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 

@@ -72,7 +72,7 @@ done
 if [ $window_only = 0 ]; then
   for two_sample in 1 0; do
     for faces in 0 1; do
-      filter="BM_ServicePipelineUrban/multiface:$faces/two_sample:$two_sample/iterations:1"
+      filter="BM_ServicePipelineUrban/multiface:$faces/two_sample:$two_sample/unaligned:0/iterations:1"
       # The neighbour-updates: the benchmark's counter is a rate; here they are the calls of
       # estimate_window (one per update).
       read -r total updates < <(count "$service_bench" "$filter" "v2vlp::participants::CompositeEstimator::add" \
