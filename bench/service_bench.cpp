@@ -64,7 +64,8 @@ const Recording& urban(sb::FleetKind fleet, bool unaligned_clocks) {
 }
 
 void BM_ServicePipelineUrban(benchmark::State& state) {
-  const Recording& rec = urban(state.range(0) != 0 ? sb::FleetKind::multiface : sb::FleetKind::single, state.range(2) != 0);
+  const sb::FleetKind fleet = state.range(0) != 0 ? sb::FleetKind::multiface : sb::FleetKind::single;
+  const Recording& rec = urban(fleet, /*unaligned_clocks=*/state.range(2) != 0);
   const bool two_sample = state.range(1) != 0;
   vp::EstimatorStats total;
   std::uint64_t matched = 0;

@@ -1474,8 +1474,9 @@ WindowEstimator::TrackOutcome WindowEstimator::track(const WindowProblem& proble
     // first steps contract by up to 0.25 (rows beyond the Huber threshold), but its later ones
     // faster: the step after one that passes came out 2-15 times below step^2 / previous step.
     // The chi-square and cost at its start exceed the minimum's by the step's square (up to
-    // 0.01), which the linear model's decrease removes (below). Three times the tolerance took a third linearisation in half of the windows slid
-    // by 0.1 s, for steps of 0.03-0.1 whose next step was below 0.003.
+    // 0.01), which the linear model's decrease removes (below). Three times the tolerance took a
+    // third linearisation in half of the windows slid by 0.1 s, for steps of 0.03-0.1 whose next
+    // step was below 0.003.
     x += delta;
     const double tol = options_.track_converged_sigmas;
     converged = step <= tol || (k > 0 && step <= 10.0 * tol && step * step / last_step <= tol);
