@@ -66,8 +66,9 @@ int run_bridge(int argc, char** argv) {
       ("beacon-hz", po::value<double>()->default_value(20.0), "beacon rate per vehicle [Hz]")
       ("sample-hz", po::value<double>()->default_value(100.0), "photodiode sample rate [Hz]")
       ("unaligned-clocks",
-       "each vehicle beacons at a phase of its own (unsynchronised clocks) instead of on one tick "
-       "with the photodiode samples")
+       "each vehicle beacons at a phase of its own, drawn from the seed (unsynchronised clocks, as on "
+       "real cars; the default)")
+      ("aligned-clocks", "every vehicle beacons on one tick with the photodiode samples")
       ("day", "daylight background noise")
       ("night", "night background noise (default)")
       ("attenuation-db-per-m", po::value(&attenuation)->default_value(0.0), "rain/fog extinction [dB/m]")
@@ -105,7 +106,9 @@ int run_bridge(int argc, char** argv) {
   config.fleet = sb::parse_fleet_kind(fleet);
   config.beacon_period_s = 1.0 / positive(vm, "beacon-hz");
   config.sample_period_s = 1.0 / positive(vm, "sample-hz");
-  config.unaligned_beacon_clocks = vm.count("unaligned-clocks") > 0;
+  if (vm.count("unaligned-clocks") && vm.count("aligned-clocks"))
+    throw std::invalid_argument("--unaligned-clocks and --aligned-clocks exclude each other");
+  config.unaligned_beacon_clocks = vm.count("aligned-clocks") == 0;
   config.optics.lighting = vm.count("day") ? sb::Lighting::day : sb::Lighting::night;
   config.optics.attenuation_db_per_m = attenuation;
   config.seed = static_cast<std::uint64_t>(seed);

@@ -85,7 +85,7 @@ struct Settings {
   sb::Lighting lighting = sb::Lighting::night;
   long seed = 1;
   double drop = 0.0;  // radio loss of beacons and samples on their way to the localizers
-  bool unaligned_clocks = false;  // BridgeConfig::unaligned_beacon_clocks
+  bool unaligned_clocks = true;  // BridgeConfig::unaligned_beacon_clocks
 };
 
 struct RunOutcome {
@@ -299,8 +299,9 @@ int run_demo(int argc, char** argv) {
        "lose each beacon and photodiode sample on its way to the localizers with this probability, "
        "in [0, 1) (radio loss; truth, links and replay files keep everything)")
       ("unaligned-clocks",
-       "each vehicle beacons at a phase of its own (unsynchronised clocks) instead of on one tick "
-       "with the photodiode samples")
+       "each vehicle beacons at a phase of its own, drawn from the seed (unsynchronised clocks, as on "
+       "real cars; the default)")
+      ("aligned-clocks", "every vehicle beacons on one tick with the photodiode samples")
       ("scenarios-dir", po::value(&scenarios_dir), "where <name>/<name>.sumocfg are (default: found next to the executable)")
       ("jobs,j", po::value(&jobs)->default_value(jobs), "runs at the same time (child processes)")
       ("no-plots", "write report.json and report.md only");
@@ -318,7 +319,9 @@ int run_demo(int argc, char** argv) {
     throw std::invalid_argument("--duration must be finite and > 0");
   if (vm.count("day")) settings.lighting = sb::Lighting::day;
   if (!(settings.drop >= 0.0 && settings.drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
-  settings.unaligned_clocks = vm.count("unaligned-clocks") > 0;
+  if (vm.count("unaligned-clocks") && vm.count("aligned-clocks"))
+    throw std::invalid_argument("--unaligned-clocks and --aligned-clocks exclude each other");
+  settings.unaligned_clocks = vm.count("aligned-clocks") == 0;
 
   std::vector<std::string> scenarios;
   if (scenario == "all") {
@@ -362,7 +365,7 @@ int run_demo(int argc, char** argv) {
                                        std::to_string(settings.seed), "--scenarios-dir", dir, "--run-only"};
     if (settings.lighting == sb::Lighting::day) common.push_back("--day");
     if (settings.drop > 0.0) common.insert(common.end(), {"--drop", std::to_string(settings.drop)});
-    if (settings.unaligned_clocks) common.push_back("--unaligned-clocks");
+    if (!settings.unaligned_clocks) common.push_back("--aligned-clocks");
     if (profiles) common.insert(common.end(), {"--profiles", *profiles});
     finished = run_children(specs, common, jobs);
   } else {

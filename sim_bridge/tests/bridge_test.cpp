@@ -123,7 +123,9 @@ TEST(Bridge, ReportsDisplacementsInThePreviousBeaconsBodyFrameOnACircle) {
     p.yaw = wrap_pi(w * t + kPi / 2);
     return p;
   };
-  Bridge bridge(traffic, noiseless());
+  BridgeConfig cfg = noiseless();
+  cfg.unaligned_beacon_clocks = false;  // a beacon on every step from t = 0: 400 in 20 s
+  Bridge bridge(traffic, cfg);
   Recorder rec;
   bridge.add_sink(rec);
   bridge.run_until(20.0);  // more than a full turn: heading wraps through 0/360

@@ -468,6 +468,22 @@ TEST(BridgeCommand, MissingScenarioFailsWithStatusTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(BridgeCommand, BothClockOptionsTogetherFailWithStatusTwoNamingThemAndWriteNothing) {
+  ScratchDir dir;
+  const std::string out = dir.path + "/replay";
+  const std::string cfg = std::string(V2VLP_SCENARIOS_DIR) + "/highway/highway.sumocfg";
+  const auto bridge = run_cli({"bridge", "--scenario", cfg, "--csv-out", out, "--no-dds", "--duration", "0.1",
+                               "--aligned-clocks", "--unaligned-clocks"});
+  EXPECT_EQ(bridge.exit_status, 2);
+  EXPECT_NE(bridge.err.find("--unaligned-clocks and --aligned-clocks"), std::string::npos) << bridge.err;
+  EXPECT_FALSE(fs::exists(out));
+  const auto demo = run_cli({"demo", "--scenario", "highway", "--duration", "0.1", "--out", dir.path + "/demo",
+                             "--aligned-clocks", "--unaligned-clocks"});
+  EXPECT_EQ(demo.exit_status, 2);
+  EXPECT_NE(demo.err.find("--unaligned-clocks and --aligned-clocks"), std::string::npos) << demo.err;
+  EXPECT_FALSE(fs::exists(dir.path + "/demo"));
+}
+
 TEST(BridgeCommand, AbsentSumoServerFailsWithStatusTwoAndLeavesNoHalfWrittenFile) {
   ScratchDir dir;
   const std::string out = dir.path + "/replay";

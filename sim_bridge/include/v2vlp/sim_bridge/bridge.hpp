@@ -106,8 +106,8 @@ struct BridgeConfig {
   // period, from a stream of its own), as unsynchronised clocks on real vehicles: a neighbour's
   // beacons then fall between the receiver's own and between its photodiode samples, which the
   // localization service bridges. false: every vehicle beacons on one tick, aligned with the
-  // samples.
-  bool unaligned_beacon_clocks = false;
+  // samples (the default until the demo's targets were shown to hold without it).
+  bool unaligned_beacon_clocks = true;
   double sample_period_s = 0.01;     // 100 Hz photodiode samples (poses interpolated between steps)
   FleetKind fleet = FleetKind::single;
   OpticsConfig optics;
