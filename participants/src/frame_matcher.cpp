@@ -223,9 +223,10 @@ void FrameMatcher::accept_beacon(const BeaconData& b, std::vector<MatchedSample>
   ++stats_.beacons_accepted;
 
   Station& st = stations_[b.station_id];
-  // Emitters: drop the invalid ones (counted), keep the beacon and the valid ones.
-  std::vector<MountedEmitter> emitters;
-  emitters.reserve(b.emitters.size());
+  // Emitters: drop the invalid ones (counted), keep the beacon and the valid ones. Into a buffer
+  // that swaps with the station's list: no allocation per beacon once both have their capacity.
+  std::vector<MountedEmitter>& emitters = emitter_scratch_;
+  emitters.clear();
   for (const auto& e : b.emitters) {
     const auto led = [&] { return what() + " led " + std::to_string(e.led_id); };
     // The channel constants of an LED this station already described alike were checked then.
@@ -245,7 +246,7 @@ void FrameMatcher::accept_beacon(const BeaconData& b, std::vector<MatchedSample>
       emitters.push_back(e);
     }
   }
-  st.emitters = std::move(emitters);
+  st.emitters.swap(emitters);
 
   const double yaw = heading_deg_to_yaw(b.heading_deg);
   // After a gap the odometry chain restarts (the displacement spans lost beacons); the bracket
@@ -304,8 +305,12 @@ void FrameMatcher::accept_beacon(const BeaconData& b, std::vector<MatchedSample>
     ego_seen_ = true;
     ego_time_ = b.time_s;  // increasing, or a restart
   }
+  const std::uint64_t expired = stats_.neighbours_expired;
   if (reference_time() > reference) forget_old_stations(reference_time());
-  drain_pending(out);
+  // A neighbour's beacon changes only its own bracket: the samples of other neighbours that wait
+  // stay waiting. The ego's beacon, or a station forgotten, may change any of them.
+  const bool all = ego || !ego_seen_ || stats_.neighbours_expired != expired;
+  drain_pending(out, all ? std::nullopt : std::optional<std::uint32_t>(b.station_id));
 }
 
 void FrameMatcher::forget_old_stations(double reference) {
@@ -428,20 +433,26 @@ std::vector<MatchedSample> FrameMatcher::add_sample(const PhotodiodeData& s) {
   return out;
 }
 
-void FrameMatcher::drain_pending(std::vector<MatchedSample>& out) {
-  std::deque<PhotodiodeData> still;
-  for (const auto& p : pending_) {
+void FrameMatcher::drain_pending(std::vector<MatchedSample>& out, std::optional<std::uint32_t> only_tx) {
+  // In place, in order: every beacon drains, and a deque built per call (as a swap partner) costs
+  // an allocation even when nothing waits.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
     MatchedSample m;
-    switch (try_match(p, m)) {
+    const Lookup r = only_tx && pending_[i].tx_station_id != *only_tx ? Lookup::pending : try_match(pending_[i], m);
+    switch (r) {
       case Lookup::ok:
         ++stats_.samples_matched;
         out.push_back(std::move(m));
         break;
-      case Lookup::pending: still.push_back(p); break;
+      case Lookup::pending:
+        if (kept != i) pending_[kept] = pending_[i];
+        ++kept;
+        break;
       case Lookup::rejected: break;
     }
   }
-  pending_.swap(still);
+  pending_.resize(kept);
 }
 
 FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double t, StationState& out) {
@@ -450,9 +461,10 @@ FrameMatcher::Lookup FrameMatcher::interpolate(std::uint32_t station_id, double 
   const auto& beacons = it->second.beacons;
   if (t > beacons.back().time_s) return Lookup::pending;
   if (t < beacons.front().time_s) return Lookup::rejected;
-  // First beacon at or after t.
-  std::size_t k = 0;
-  while (beacons[k].time_s < t) ++k;
+  // First beacon at or after t, searched from the newest: samples arrive within a beacon period
+  // or two of it, and the history holds history_s of beacons (60 at 20 Hz), twice per sample.
+  std::size_t k = beacons.size() - 1;
+  while (k > 0 && beacons[k - 1].time_s >= t) --k;
   constexpr double kNoFrame = std::numeric_limits<double>::quiet_NaN();
   if (beacons[k].time_s == t) {
     const BeaconRecord& b = beacons[k];

@@ -254,7 +254,8 @@ class FrameMatcher {
   // Matches one sample against both stations' histories.
   Lookup try_match(const PhotodiodeData& s, MatchedSample& out);
   Lookup interpolate(std::uint32_t station_id, double t, StationState& out);
-  void drain_pending(std::vector<MatchedSample>& out);
+  // Matches the waiting samples that can now be matched (only_tx: only that neighbour's).
+  void drain_pending(std::vector<MatchedSample>& out, std::optional<std::uint32_t> only_tx = std::nullopt);
   void forget_old_stations(double reference_time);
   // The source time neighbours are judged against: the ego's newest beacon time.
   double reference_time() const { return ego_seen_ ? ego_time_ : newest_beacon_time_; }
@@ -273,6 +274,7 @@ class FrameMatcher {
   std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, double> last_sample_time_;  // (detector, tx, led)
   std::map<std::uint32_t, double> last_matched_time_;  // per neighbour: MatchedSample::beacons_since_s
   std::deque<PhotodiodeData> pending_;
+  std::vector<MountedEmitter> emitter_scratch_;  // accept_beacon's list being checked
   std::uint64_t next_segment_ = 1;
   double newest_beacon_time_ = -1e300;
   bool ego_seen_ = false;
