@@ -12,7 +12,7 @@
 # photodiodes, the window slid by one sample and by 0.1 s; and, without --window-only, the whole
 # localization pipeline over the urban replay (CompositeEstimator::add), 1 and 3 photodiodes,
 # with the two-sample baselines (the service's default) and without them (the windowed estimator
-# alone), and per neighbour-update.
+# alone), and per neighbour-update; and the frame matcher in front of them over the same replay.
 # About three minutes in all on the development machine. Installs valgrind when missing.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -45,10 +45,13 @@ trap 'rm -rf "$work"' EXIT
 
 # count BENCH FILTER FUNCTION [CALLED]: "instructions calls" of FUNCTION (inclusive) while the
 # benchmark runs, collected only inside FUNCTION; calls are CALLED's when given (called inside it).
+# FUNCTION may name several, separated by '|': collected inside any of them.
 count() {
-  local out="$work/callgrind.out"
+  local out="$work/callgrind.out" toggles=() fns f
   rm -f "$out"
-  valgrind --tool=callgrind --callgrind-out-file="$out" --collect-atstart=no "--toggle-collect=$3(*" \
+  IFS='|' read -r -a fns <<<"$3"
+  for f in "${fns[@]}"; do toggles+=("--toggle-collect=$f(*"); done
+  valgrind --tool=callgrind --callgrind-out-file="$out" --collect-atstart=no "${toggles[@]}" \
     "$1" --benchmark_filter="$2\$" --benchmark_min_time=0.05 >"$work/log" 2>&1 ||
     { echo "instructions: $1 failed under valgrind (log: $(tail -3 "$work/log"))" >&2; exit 1; }
   local total calls
@@ -82,4 +85,9 @@ if [ $window_only = 0 ]; then
       echo "| localization pipeline, urban replay, $([ $faces = 1 ] && echo "3 faces" || echo "1 PD"), $([ $two_sample = 1 ] && echo "with the two-sample baselines" || echo "window estimator alone") | $(awk -v t="$total" 'BEGIN {printf "%.3f billion", t / 1e9}')$per | the whole replay |"
     done
   done
+  # The FrameMatcher in front of the estimators (every beacon of every station, the ego's own
+  # samples): not inside CompositeEstimator::add, so counted on its own.
+  read -r total updates < <(count "$service_bench" "BM_ServicePipelineUrban/multiface:0/two_sample:0/unaligned:0/iterations:1" \
+    "v2vlp::participants::FrameMatcher::add_beacon|v2vlp::participants::FrameMatcher::add_sample")
+  echo "| frame matcher (add_beacon, add_sample), urban replay, 1 PD | $(awk -v t="$total" 'BEGIN {printf "%.1f million", t / 1e6}') | the whole replay |"
 fi
