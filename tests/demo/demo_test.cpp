@@ -190,8 +190,29 @@ TEST_F(DemoCommand, ReportsTheGnssDiffBaselineWithTheErrorOfTwoVehiclesGnss) {
   const double median = g.at("median_m").get<double>();
   EXPECT_GE(median, kGnssDiffMedianLowM);
   EXPECT_LE(median, kGnssDiffMedianHighM);
-  // One fix per vehicle and beacon (20 Hz) and every output at a link instant with both fixes.
-  EXPECT_EQ(run.at("inputs").at("gnss_diff_without_fix").get<std::size_t>(), 0u);
+  // One fix per vehicle and beacon (20 Hz), each vehicle's beacons at a phase of its own: a link
+  // instant lacks a fix only before a vehicle's first beacon (up to one period after it entered)
+  // or after its last. So the instants without a fix are at most the link instants outside
+  // either vehicle's span of fixes, and those are few.
+  std::map<std::uint32_t, std::pair<double, double>> span;
+  for (const auto& f : gnss.rows) {
+    auto [it, fresh] = span.try_emplace(f.station, f.time_s, f.time_s);
+    it->second.first = std::min(it->second.first, f.time_s);
+    it->second.second = std::max(it->second.second, f.time_s);
+  }
+  const auto links = ev::read_links_file(run_dir() + "/links.csv");
+  std::size_t outside = 0;
+  for (const auto& l : links.rows)
+    for (std::uint32_t st : {l.ego, l.neighbour}) {
+      const auto it = span.find(st);
+      if (it == span.end() || l.time_s < it->second.first || l.time_s > it->second.second) {
+        ++outside;
+        break;
+      }
+    }
+  const auto without_fix = run.at("inputs").at("gnss_diff_without_fix").get<std::size_t>();
+  EXPECT_LE(without_fix, outside);
+  EXPECT_LT(outside, links.rows.size() / 20) << "more than one link instant in twenty outside the fixes";
   EXPECT_NE(result_->out.find("| gnss_diff |"), std::string::npos) << "in the printed table";
 
   // poses.csv holds the baseline's outputs beside the localizers' (the report's figures from
