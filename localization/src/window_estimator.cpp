@@ -8,7 +8,6 @@
 #include <limits>
 #include <stdexcept>
 #include <utility>
-#include <unsupported/Eigen/LevenbergMarquardt>
 
 #include "v2vlp/localization/angles.hpp"
 #include "small_cholesky.hpp"
@@ -391,63 +390,129 @@ void robust(double r, double k, double* out, double* scale) {
   }
 }
 
-// The pose-only fit's relative step and cost tolerances (Eigen's xtol, ftol): 1 nm at 10 m when
+// The pose-only fit's relative step and cost tolerances (fit_pose): 1 nm at 10 m when
 // it is the answer; 1 um when the full state's refinement follows, which stops at 1 um itself
 // (refine_with_nuisance).
 constexpr double kPoseTol = 1e-10, kPoseTolWithNuisance = 1e-7;
 
-// Residuals for Eigen's LM over the pose (x, y, heading) with the nuisance states at zero and
-// the heading prior's marginal: normalised readings through the Huber loss, and the prior. The
-// nuisance states join afterwards (refine_with_nuisance): they are small, nearly linear and
-// well constrained by their prior, and a 3-column QR per LM iteration is 5x cheaper than 7.
-// Eigen's LM asks for the Jacobian at the point whose residuals it has just accepted: the
-// residuals' pass computes the gradients too (the reading's power, its costliest part, is the
-// same) and keeps them for that call, which then costs a copy.
-struct PoseFunctor : Eigen::DenseFunctor<double> {
-  const WindowEstimator::Prepared& p;
-  double huber;
-  mutable Eigen::Vector3d cached_at = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  mutable Eigen::MatrixXd cached_jacobian;  // the readings' rows at cached_at
-  PoseFunctor(const WindowEstimator::Prepared& prep, double huber_threshold)
-      : Eigen::DenseFunctor<double>(3, static_cast<int>(prep.rows.size()) + (prep.has_prior ? 1 : 0)),
-        p(prep), huber(huber_threshold), cached_jacobian(static_cast<Eigen::Index>(prep.rows.size()), 3) {}
-
-  int operator()(const InputType& xd, ValueType& f) const {
-    const StateVec x = xd;
-    const StateTrig st(x, p, false);
-    GradRow g;
-    const auto nr = static_cast<Eigen::Index>(p.rows.size());
-    for (Eigen::Index i = 0; i < nr; ++i) {
-      const auto& r = p.rows[static_cast<std::size_t>(i)];
-      double s;
-      robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &f[i], &s);
-      cached_jacobian.row(i) = g * (s / r.sigma);
-    }
-    cached_at = xd;
-    if (p.has_prior) f[nr] = wrap_pi(x[2] - p.prior_mean) / p.prior_sigma;
-    return 0;
-  }
-
-  int df(const InputType& xd, JacobianType& j) const {
-    const auto nr = static_cast<Eigen::Index>(p.rows.size());
-    if (xd == cached_at) {
-      j.topRows(nr) = cached_jacobian;
-      if (p.has_prior) j.row(nr) << 0.0, 0.0, 1.0 / p.prior_sigma;
-      return 0;
-    }
-    const StateVec x = xd;
-    const StateTrig st(x, p, false);
-    GradRow g;
-    for (Eigen::Index i = 0; i < nr; ++i) {
-      const auto& r = p.rows[static_cast<std::size_t>(i)];
-      double out, s;
-      robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &out, &s);
-      j.row(i) = g * (s / r.sigma);
-    }
-    if (p.has_prior) j.row(nr) << 0.0, 0.0, 1.0 / p.prior_sigma;
-    return 0;
-  }
+// The pose-only fit (x, y, heading; the nuisance states at zero) with the heading prior's
+// marginal: normalised readings through the Huber loss, and the prior. The nuisance states join
+// afterwards (refine_with_nuisance): they are small, nearly linear and well constrained by their
+// prior. Levenberg-Marquardt on the 3 x 3 normal equations, damped as refine_with_nuisance is
+// (Nielsen's rule): Eigen's LM (MINPACK's lmder: a pivoted QR of the rows' Jacobian and the
+// trust region's Levenberg parameter per step, every norm a stable norm) spent as many
+// instructions on its own steps as on the rows it fitted.
+struct PoseLinearisation {
+  double cost = 0.0;  // sum of the squared robust residuals and the prior's
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();  // J^T J
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();  // J^T r
 };
+
+void linearise_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& pose, double huber,
+                    PoseLinearisation* out) {
+  StateVec x(3);
+  x = pose;
+  const StateTrig st(x, p, false);
+  GradRow g;
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double c = 0.0;
+  for (const auto& r : p.rows) {
+    double f, s;
+    robust((predict_row(p, r, st, &g) - r.z) / r.sigma, huber, &f, &s);
+    const double w = s / r.sigma;
+    const double j0 = g[0] * w, j1 = g[1] * w, j2 = g[2] * w;
+    // The lower triangle by hand: Eigen's rank update of a 3-vector costs several times these.
+    h(0, 0) += j0 * j0;
+    h(1, 0) += j1 * j0;
+    h(2, 0) += j2 * j0;
+    h(1, 1) += j1 * j1;
+    h(2, 1) += j2 * j1;
+    h(2, 2) += j2 * j2;
+    b += Eigen::Vector3d(j0, j1, j2) * f;
+    c += f * f;
+  }
+  if (p.has_prior) {
+    const double e = wrap_pi(pose[2] - p.prior_mean) / p.prior_sigma, w = 1.0 / p.prior_sigma;
+    h(2, 2) += w * w;
+    b[2] += w * e;
+    c += e * e;
+  }
+  out->h = h.selfadjointView<Eigen::Lower>();
+  out->b = b;
+  out->cost = c;
+}
+
+struct PoseFit {
+  Eigen::Vector3d pose;
+  double cost;           // sqrt of the robust cost at pose
+  Eigen::Matrix3d info;  // J^T J there (robust rows and the heading prior)
+  bool converged;        // false: stopped at the evaluation limit
+  bool merged = false;   // stopped early inside a known basin (stop_early)
+};
+
+// From `start`: it converges when a step is below tol relative to the pose's size (|x| in metres,
+// at least 1: 1e-7 is 1 um at 10 m) or below converged_sigmas in the fit's own standard deviations
+// (0: no such test), or the cost falls by less than tol of itself, or when no reading depends on
+// the position (no light predicted at the start: nothing to fit). stop_early, asked after each
+// step taken, ends it inside a basin already fitted.
+template <typename StopEarly>
+PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& start, double huber, double tol,
+                 double converged_sigmas, int max_evaluations, int* evaluations, const StopEarly& stop_early) {
+  constexpr double kMinDamping = 1e-12, kMaxDamping = 1e12;
+  PoseFit fit{start, 0.0, Eigen::Matrix3d::Zero(), true};
+  PoseLinearisation at, trial_at;
+  linearise_pose(p, fit.pose, huber, &at);
+  int used = 1;
+  double damping = 1e-3, growth = 2.0;
+  bool done = !(at.h(0, 0) > 0.0) && !(at.h(1, 1) > 0.0);  // dark everywhere near the start
+  while (!done) {
+    if (used >= max_evaluations) {
+      fit.converged = false;
+      break;
+    }
+    if (!(damping <= kMaxDamping)) break;  // no step lowers the cost: a minimum (a kink at a FoV edge)
+    Eigen::Matrix3d a = at.h;
+    a.diagonal() += damping * at.h.diagonal().cwiseMax(1e-12 * at.h.diagonal().maxCoeff());
+    const Eigen::LLT<Eigen::Matrix3d> llt(a);
+    const Eigen::Vector3d delta = llt.info() == Eigen::Success ? Eigen::Vector3d(-llt.solve(at.b))
+                                                                : Eigen::Vector3d::Constant(std::nan(""));
+    if (!delta.allFinite()) {
+      damping *= 10.0;
+      continue;
+    }
+    if (delta.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm())) {
+      // Taken without a new evaluation: near the minimum Gauss-Newton leaves about the square of
+      // such a step, and the cost and information at its start are the minimum's to that order.
+      fit.pose += delta;
+      break;
+    }
+    const double h_step = delta.dot(at.h * delta);
+    linearise_pose(p, fit.pose + delta, huber, &trial_at);
+    ++used;
+    if (trial_at.cost < at.cost) {
+      const double predicted = -(2.0 * at.b.dot(delta) + h_step);
+      const double rho = predicted > 0.0 ? (at.cost - trial_at.cost) / predicted : 0.0;
+      const double decrease = at.cost - trial_at.cost;
+      damping = std::max(kMinDamping, damping * std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
+      growth = 2.0;
+      fit.pose += delta;
+      std::swap(at, trial_at);
+      if (decrease <= tol * at.cost || std::sqrt(std::max(0.0, h_step)) <= converged_sigmas) break;
+      if (stop_early(fit.pose)) {
+        fit.merged = true;
+        break;
+      }
+    } else {
+      damping *= growth;
+      growth *= 2.0;
+    }
+  }
+  *evaluations += used;
+  fit.cost = std::sqrt(at.cost);
+  fit.info = at.h;
+  return fit;
+}
 
 // Robust cost (sum of 2 rho over the rows, plus the prior's squares) at a full state; with
 // `within`, plus what merged rows leave of their readings (Prepared::within_chi2): with an
@@ -1570,7 +1635,7 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     Eigen::Matrix3d info = Eigen::Matrix3d::Zero();  // pose-only J^T J (robust rows and the heading prior) at x
   };
   std::vector<PoseMinimum> poses;
-  const auto in_a_basin = [&](const Eigen::VectorXd& pose) {
+  const auto in_a_basin = [&](const Eigen::Vector3d& pose) {
     return std::any_of(poses.begin(), poses.end(), [&](const PoseMinimum& m) {
       if (!m.basin) return false;
       Eigen::Vector3d d = pose - m.x.head<3>();
@@ -1578,39 +1643,21 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
       return d.dot(m.info * d) < 1.0;
     });
   };
-  Eigen::MatrixXd pose_jacobian;
   for (const auto& s : starts) {
-    PoseFunctor f(prep, options_.huber_threshold);
-    Eigen::LevenbergMarquardt<PoseFunctor> lm(f);
-    lm.setMaxfev(options_.max_function_evaluations);
+    // With nuisance states the refinement follows, from where this stops, and stops at
+    // kRefineConvergedSigmas itself.
     const double tol = dim > 3 ? kPoseTolWithNuisance : kPoseTol;
-    lm.setXtol(tol);
-    lm.setFtol(tol);
-    lm.setGtol(1e-14);  // a start in a flat region (no light predicted) stops at once
-    Eigen::VectorXd pose(3);
-    pose << s.position.x(), s.position.y(), s.heading;
-    // Eigen's minimize(), one step at a time.
-    auto status = lm.minimizeInit(pose);
-    bool merged = false;
-    if (status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters) {
-      do {
-        status = lm.minimizeOneStep(pose);
-        merged = status == Eigen::LevenbergMarquardtSpace::Running && in_a_basin(pose);
-      } while (status == Eigen::LevenbergMarquardtSpace::Running && !merged);
-    }
-    res.evaluations += static_cast<int>(lm.nfev());
-    const double cost = lm.fnorm();
-    if (!merged && pose.allFinite() && pose.head<2>().norm() >= options_.min_range_m) {
+    const double converged_sigmas = dim > 3 ? kRefineConvergedSigmas : 0.0;
+    const PoseFit fit = fit_pose(prep, Eigen::Vector3d(s.position.x(), s.position.y(), s.heading),
+                                 options_.huber_threshold, tol, converged_sigmas, options_.max_function_evaluations,
+                                 &res.evaluations, [&](const Eigen::Vector3d& pose) { return in_a_basin(pose); });
+    const double cost = fit.cost;
+    if (!fit.merged && fit.pose.allFinite() && fit.pose.head<2>().norm() >= options_.min_range_m) {
       StateVec x = StateVec::Zero(dim);
-      x.head<3>() = pose;
-      const bool converged = status != Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation &&
-                             status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters;
-      pose_jacobian.resize(f.values(), 3);
-      f.df(pose, pose_jacobian);  // the cached rows when LM's last evaluation was its result
-      const Eigen::Matrix3d info = pose_jacobian.transpose() * pose_jacobian;
+      x.head<3>() = fit.pose;
       const auto same = std::find_if(poses.begin(), poses.end(), [&](const PoseMinimum& m) { return same_minimum(m.x, x); });
-      if (same == poses.end()) poses.push_back({x, cost, converged, true, info});
-      else if (cost < same->cost) *same = {x, cost, converged || same->converged, true, info};
+      if (same == poses.end()) poses.push_back({x, cost, fit.converged, true, fit.info});
+      else if (cost < same->cost) *same = {x, cost, fit.converged || same->converged, true, fit.info};
     }
     // A given start (a tracker's carried estimate) is also refined as it is: the pose-only fit
     // takes the noisy heading polynomials as exact and can drag the pose along the valley of

@@ -5,7 +5,7 @@
 // sample): centre position (x forward, y left) and relative heading. Every RSS sample of every
 // (neighbour LED, ego photodiode) pair in the window is tied to that unknown by both vehicles'
 // odometry (LocalTrajectory), and fitted by weighted least squares with a Huber loss, solved by
-// Eigen's Levenberg-Marquardt from several starts. A compass prior on the relative heading
+// Levenberg-Marquardt on the normal equations from several starts. A compass prior on the relative heading
 // closes the problem when the geometry alone does not (a single light, no turn).
 //
 // The compasses' white noise: the heading changes inside the window come from each vehicle's
@@ -83,7 +83,7 @@ class WindowEstimator {
     // Normalised residual (in noise sigmas) beyond which the loss grows linearly (Huber):
     // one reading hit by a passing reflection or a clipped frame cannot drag the fit.
     double huber_threshold = 3.0;
-    int max_function_evaluations = 200;
+    int max_function_evaluations = 200;  // per start, of the pose-only fit
     // Two local minima whose cost (-2 ln likelihood) differs by less than this, and that lie farther apart
     // than ambiguity_separation_m, make the output ambiguous (both are reported).
     double ambiguity_delta_chi2 = 4.0;
