@@ -89,25 +89,25 @@ TEST(FrameMatcher, EachBeaconCompletesTheWaitingSamplesItClosesInTheirArrivalOrd
     f.matcher.add_sample(sample(t, 1e-6, kOther));
   }
   EXPECT_EQ(f.matcher.pending(), 6u);
+  // The three samples of `tx` at 0.01, 0.02, 0.03 s, oldest first.
+  const auto expect_three_of = [](const std::vector<MatchedSample>& m, std::uint32_t tx) {
+    ASSERT_EQ(m.size(), 3u);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      EXPECT_EQ(m[i].tx_station_id, tx);
+      EXPECT_DOUBLE_EQ(m[i].time_s, 0.01 * static_cast<double>(i + 1));
+    }
+  };
   EXPECT_TRUE(f.matcher.add_beacon(beacon(kNeighbour, 0.05, 20.0)).empty()) << "the ego's bracket is still open";
-  // The ego's beacon closes every bracket but kOther's: kNeighbour's samples, oldest first.
-  const auto by_ego = f.matcher.add_beacon(beacon(kEgo, 0.05, 10.0));
-  ASSERT_EQ(by_ego.size(), 3u);
-  for (std::size_t i = 0; i < by_ego.size(); ++i) {
-    EXPECT_EQ(by_ego[i].tx_station_id, kNeighbour);
-    EXPECT_DOUBLE_EQ(by_ego[i].time_s, 0.01 * static_cast<double>(i + 1));
-  }
+  // The ego's beacon closes every bracket but kOther's: kNeighbour's samples.
+  expect_three_of(f.matcher.add_beacon(beacon(kEgo, 0.05, 10.0)), kNeighbour);
   EXPECT_EQ(f.matcher.pending(), 3u);
   // A neighbour's beacon completes only that neighbour's samples, in order; the others wait on.
   f.matcher.add_sample(sample(0.06, 1e-6, kNeighbour));
   EXPECT_TRUE(f.matcher.add_beacon(beacon(kNeighbour, 0.1, 20.0)).empty()) << "0.06 waits for the ego's next beacon";
   const auto by_other = f.matcher.add_beacon(beacon(kOther, 0.05, 30.0));
-  ASSERT_EQ(by_other.size(), 3u);
-  for (std::size_t i = 0; i < by_other.size(); ++i) {
-    EXPECT_EQ(by_other[i].tx_station_id, kOther);
-    EXPECT_DOUBLE_EQ(by_other[i].time_s, 0.01 * static_cast<double>(i + 1));
+  expect_three_of(by_other, kOther);
+  for (std::size_t i = 0; i < by_other.size(); ++i)
     EXPECT_NEAR(angle_diff(by_other[i].tx_yaw, heading_deg_to_yaw(10.0 + 20.0 * (i + 1) / 5.0)), 0.0, kYawTolerance);
-  }
   EXPECT_EQ(f.matcher.pending(), 1u);
   const auto last = f.matcher.add_beacon(beacon(kEgo, 0.1, 10.0));
   ASSERT_EQ(last.size(), 1u);
