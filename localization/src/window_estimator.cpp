@@ -451,11 +451,19 @@ struct PoseFit {
   bool merged = false;   // stopped early inside a known basin (stop_early)
 };
 
-// From `start`: it converges when a step is below tol relative to the pose's size (|x| in metres,
-// at least 1: 1e-7 is 1 um at 10 m) or below converged_sigmas in the fit's own standard deviations
-// (0: no such test), or the cost falls by less than tol of itself, or when no reading depends on
-// the position (no light predicted at the start: nothing to fit). stop_early, asked after each
-// step taken, ends it inside a basin already fitted.
+// From `start`. Convergence is judged at each point reached by the Gauss-Newton step there
+// (h delta = -b), not by the damped step just taken (short after a rejection, however far the
+// minimum): it has converged when that step is below tol relative to the pose's size (|x| in
+// metres, at least 1: 1e-7 is 1 um at 10 m), or below converged_sigmas in the fit's own standard
+// deviations (|delta|_h; 0: no such test), or would lower the cost by less than tol of itself.
+// That last step is taken without a new evaluation: near the minimum Gauss-Newton leaves about
+// its square, and the cost and information at its start are the minimum's to that order. With
+// converged_sigmas > 0 (the full-state refinement follows, from wherever this stops) the step
+// just taken is judged instead, which saves the last evaluations: a step taken of that size, or
+// one that gained less than tol of the cost, ends it; so does a damped step below tol. It also
+// stops where no reading depends on the position (no light predicted at the start: nothing to
+// fit), and where no damped step lowers the cost (a kink at a field-of-view edge). stop_early,
+// asked after each step taken, ends it inside a basin already fitted.
 template <typename StopEarly>
 PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& start, double huber, double tol,
                  double converged_sigmas, int max_evaluations, int* evaluations, const StopEarly& stop_early) {
@@ -466,12 +474,27 @@ PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& star
   int used = 1;
   double damping = 1e-3, growth = 2.0;
   bool done = !(at.h(0, 0) > 0.0) && !(at.h(1, 1) > 0.0);  // dark everywhere near the start
+  bool judged = false;  // the current point's Gauss-Newton step was judged (it moves only when a step is taken)
+  const bool refined_after = converged_sigmas > 0.0;
   while (!done) {
+    if (!judged && !refined_after) {
+      judged = true;
+      const Eigen::LLT<Eigen::Matrix3d> gn(at.h);
+      if (gn.info() == Eigen::Success) {
+        const Eigen::Vector3d step = -gn.solve(at.b);
+        const double gain = -at.b.dot(step);  // |step|_h^2, what the linear model gains (twice)
+        if (step.allFinite() && (step.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm()) ||
+                                 gain <= tol * at.cost || std::sqrt(std::max(0.0, gain)) <= converged_sigmas)) {
+          fit.pose += step;
+          break;
+        }
+      }
+    }
     if (used >= max_evaluations) {
       fit.converged = false;
       break;
     }
-    if (!(damping <= kMaxDamping)) break;  // no step lowers the cost: a minimum (a kink at a FoV edge)
+    if (!(damping <= kMaxDamping)) break;  // no step lowers the cost
     Eigen::Matrix3d a = at.h;
     a.diagonal() += damping * at.h.diagonal().cwiseMax(1e-12 * at.h.diagonal().maxCoeff());
     const Eigen::LLT<Eigen::Matrix3d> llt(a);
@@ -481,9 +504,7 @@ PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& star
       damping *= 10.0;
       continue;
     }
-    if (delta.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm())) {
-      // Taken without a new evaluation: near the minimum Gauss-Newton leaves about the square of
-      // such a step, and the cost and information at its start are the minimum's to that order.
+    if (refined_after && delta.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm())) {
       fit.pose += delta;
       break;
     }
@@ -498,7 +519,8 @@ PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& star
       growth = 2.0;
       fit.pose += delta;
       std::swap(at, trial_at);
-      if (decrease <= tol * at.cost || std::sqrt(std::max(0.0, h_step)) <= converged_sigmas) break;
+      judged = false;
+      if (refined_after && (decrease <= tol * at.cost || std::sqrt(std::max(0.0, h_step)) <= converged_sigmas)) break;
       if (stop_early(fit.pose)) {
         fit.merged = true;
         break;
