@@ -65,10 +65,6 @@ int run_bridge(int argc, char** argv) {
       ("fleet", po::value(&fleet)->default_value("single"), "sensors: single | multiface")
       ("beacon-hz", po::value<double>()->default_value(20.0), "beacon rate per vehicle [Hz]")
       ("sample-hz", po::value<double>()->default_value(100.0), "photodiode sample rate [Hz]")
-      ("unaligned-clocks",
-       "each vehicle beacons at a phase of its own, drawn from the seed (unsynchronised clocks, as on "
-       "real cars; the default)")
-      ("aligned-clocks", "every vehicle beacons on one tick with the photodiode samples")
       ("day", "daylight background noise")
       ("night", "night background noise (default)")
       ("attenuation-db-per-m", po::value(&attenuation)->default_value(0.0), "rain/fog extinction [dB/m]")
@@ -89,6 +85,7 @@ int run_bridge(int argc, char** argv) {
       ("drop", po::value<double>()->default_value(0.0),
        "lose each beacon and photodiode sample on its way to DDS with this probability, in [0, 1) "
        "(radio loss; the CSV files keep everything)");
+  v2vlp::app::add_clock_options(opts);
   v2vlp::app::add_dds_options(opts, dds_options);
   po::variables_map vm;
   if (const auto done = v2vlp::app::parse_options(argc, argv, opts, vm)) return *done;
@@ -106,9 +103,7 @@ int run_bridge(int argc, char** argv) {
   config.fleet = sb::parse_fleet_kind(fleet);
   config.beacon_period_s = 1.0 / positive(vm, "beacon-hz");
   config.sample_period_s = 1.0 / positive(vm, "sample-hz");
-  if (vm.count("unaligned-clocks") && vm.count("aligned-clocks"))
-    throw std::invalid_argument("--unaligned-clocks and --aligned-clocks exclude each other");
-  config.unaligned_beacon_clocks = vm.count("aligned-clocks") == 0;
+  config.unaligned_beacon_clocks = v2vlp::app::unaligned_clocks(vm);
   config.optics.lighting = vm.count("day") ? sb::Lighting::day : sb::Lighting::night;
   config.optics.attenuation_db_per_m = attenuation;
   config.seed = static_cast<std::uint64_t>(seed);

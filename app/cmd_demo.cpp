@@ -298,13 +298,10 @@ int run_demo(int argc, char** argv) {
       ("drop", po::value(&settings.drop)->default_value(settings.drop),
        "lose each beacon and photodiode sample on its way to the localizers with this probability, "
        "in [0, 1) (radio loss; truth, links and replay files keep everything)")
-      ("unaligned-clocks",
-       "each vehicle beacons at a phase of its own, drawn from the seed (unsynchronised clocks, as on "
-       "real cars; the default)")
-      ("aligned-clocks", "every vehicle beacons on one tick with the photodiode samples")
       ("scenarios-dir", po::value(&scenarios_dir), "where <name>/<name>.sumocfg are (default: found next to the executable)")
       ("jobs,j", po::value(&jobs)->default_value(jobs), "runs at the same time (child processes)")
       ("no-plots", "write report.json and report.md only");
+  v2vlp::app::add_clock_options(opts);
   v2vlp::app::add_profiles_option(opts, profiles);
   po::options_description hidden;
   hidden.add_options()("run-only", "the runs without the evaluation (the child processes of --jobs)");
@@ -319,9 +316,7 @@ int run_demo(int argc, char** argv) {
     throw std::invalid_argument("--duration must be finite and > 0");
   if (vm.count("day")) settings.lighting = sb::Lighting::day;
   if (!(settings.drop >= 0.0 && settings.drop < 1.0)) throw std::invalid_argument("--drop must be in [0, 1)");
-  if (vm.count("unaligned-clocks") && vm.count("aligned-clocks"))
-    throw std::invalid_argument("--unaligned-clocks and --aligned-clocks exclude each other");
-  settings.unaligned_clocks = vm.count("aligned-clocks") == 0;
+  settings.unaligned_clocks = v2vlp::app::unaligned_clocks(vm);
 
   std::vector<std::string> scenarios;
   if (scenario == "all") {

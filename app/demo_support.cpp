@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "v2vlp/io/csv.hpp"
@@ -456,6 +457,20 @@ LoopResult run_bridge_loop(sb::Bridge& bridge, sb::TrafficSimulation& traffic, c
 int demo_domain_id(int index) {
   const int range = vp::kMaxDomainId + 1;
   return static_cast<int>((static_cast<long>(::getpid()) * 7 + index) % range);
+}
+
+void add_clock_options(boost::program_options::options_description& opts) {
+  opts.add_options()
+      ("unaligned-clocks",
+       "each vehicle beacons at a phase of its own, drawn from the seed (unsynchronised clocks, as on "
+       "real cars; the default)")
+      ("aligned-clocks", "every vehicle beacons on one tick with the photodiode samples");
+}
+
+bool unaligned_clocks(const boost::program_options::variables_map& vm) {
+  if (vm.count("unaligned-clocks") && vm.count("aligned-clocks"))
+    throw std::invalid_argument("--unaligned-clocks and --aligned-clocks exclude each other");
+  return vm.count("aligned-clocks") == 0;
 }
 
 }  // namespace v2vlp::app

@@ -19,6 +19,8 @@
 #include <string>
 #include <utility>
 
+#include <boost/program_options.hpp>
+
 #include "fixes_csv.hpp"
 #include "v2vlp/evaluation/inputs.hpp"
 #include "v2vlp/participants/localization_service.hpp"
@@ -255,5 +257,10 @@ LoopResult run_bridge_loop(sim_bridge::Bridge& bridge, sim_bridge::TrafficSimula
 // A DDS domain id for run `index` of this process: derived from the pid, so that concurrent
 // demos (and tests) mostly stay apart; in 0..kMaxDomainId.
 int demo_domain_id(int index);
+
+// --unaligned-clocks (the default) and --aligned-clocks, and BridgeConfig::unaligned_beacon_clocks
+// from them: std::invalid_argument when both are given.
+void add_clock_options(boost::program_options::options_description& opts);
+bool unaligned_clocks(const boost::program_options::variables_map& vm);
 
 }  // namespace v2vlp::app

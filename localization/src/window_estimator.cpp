@@ -451,19 +451,19 @@ struct PoseFit {
   bool merged = false;   // stopped early inside a known basin (stop_early)
 };
 
-// From `start`. Convergence is judged at each point reached by the Gauss-Newton step there
-// (h delta = -b), not by the damped step just taken (short after a rejection, however far the
-// minimum): it has converged when that step is below tol relative to the pose's size (|x| in
-// metres, at least 1: 1e-7 is 1 um at 10 m), or below converged_sigmas in the fit's own standard
-// deviations (|delta|_h; 0: no such test), or would lower the cost by less than tol of itself.
-// That last step is taken without a new evaluation: near the minimum Gauss-Newton leaves about
-// its square, and the cost and information at its start are the minimum's to that order. With
-// converged_sigmas > 0 (the full-state refinement follows, from wherever this stops) the step
-// just taken is judged instead, which saves the last evaluations: a step taken of that size, or
-// one that gained less than tol of the cost, ends it; so does a damped step below tol. It also
-// stops where no reading depends on the position (no light predicted at the start: nothing to
-// fit), and where no damped step lowers the cost (a kink at a field-of-view edge). stop_early,
-// asked after each step taken, ends it inside a basin already fitted.
+// From `start`. Where the fit is the answer (converged_sigmas 0: no nuisance states), convergence
+// is judged at each point reached by the Gauss-Newton step there (h delta = -b), not by the
+// damped step just taken (short after a rejection, however far the minimum): it has converged
+// when that step is below tol relative to the pose's size (|x| in metres, at least 1: 1e-10 is
+// 1 nm at 10 m) or would lower the cost by less than tol of itself. That last step is taken
+// without a new evaluation: near the minimum Gauss-Newton leaves about its square, and the cost
+// and information at its start are the minimum's to that order. Where the full-state refinement
+// follows (converged_sigmas > 0), from wherever this stops, the step just taken is judged
+// instead, which saves the last evaluations: a step of converged_sigmas in the fit's own
+// standard deviations, one that gained less than tol of the cost, or a damped step below tol
+// ends it. It also stops where no reading depends on the position (no light predicted at the
+// start: nothing to fit), and where no damped step lowers the cost (a kink at a field-of-view
+// edge). stop_early, asked after each step taken, ends it inside a basin already fitted.
 template <typename StopEarly>
 PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& start, double huber, double tol,
                  double converged_sigmas, int max_evaluations, int* evaluations, const StopEarly& stop_early) {
@@ -473,18 +473,18 @@ PoseFit fit_pose(const WindowEstimator::Prepared& p, const Eigen::Vector3d& star
   linearise_pose(p, fit.pose, huber, &at);
   int used = 1;
   double damping = 1e-3, growth = 2.0;
-  bool done = !(at.h(0, 0) > 0.0) && !(at.h(1, 1) > 0.0);  // dark everywhere near the start
+  const bool dark = !(at.h(0, 0) > 0.0) && !(at.h(1, 1) > 0.0);  // everywhere near the start
   bool judged = false;  // the current point's Gauss-Newton step was judged (it moves only when a step is taken)
   const bool refined_after = converged_sigmas > 0.0;
-  while (!done) {
+  while (!dark) {
     if (!judged && !refined_after) {
       judged = true;
       const Eigen::LLT<Eigen::Matrix3d> gn(at.h);
       if (gn.info() == Eigen::Success) {
         const Eigen::Vector3d step = -gn.solve(at.b);
         const double gain = -at.b.dot(step);  // |step|_h^2, what the linear model gains (twice)
-        if (step.allFinite() && (step.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm()) ||
-                                 gain <= tol * at.cost || std::sqrt(std::max(0.0, gain)) <= converged_sigmas)) {
+        if (step.allFinite() &&
+            (step.lpNorm<Eigen::Infinity>() <= tol * std::max(1.0, fit.pose.head<2>().norm()) || gain <= tol * at.cost)) {
           fit.pose += step;
           break;
         }
@@ -1672,7 +1672,7 @@ WindowEstimator::Result WindowEstimator::search(const WindowProblem& problem, Pr
     const double converged_sigmas = dim > 3 ? kRefineConvergedSigmas : 0.0;
     const PoseFit fit = fit_pose(prep, Eigen::Vector3d(s.position.x(), s.position.y(), s.heading),
                                  options_.huber_threshold, tol, converged_sigmas, options_.max_function_evaluations,
-                                 &res.evaluations, [&](const Eigen::Vector3d& pose) { return in_a_basin(pose); });
+                                 &res.evaluations, in_a_basin);
     const double cost = fit.cost;
     if (!fit.merged && fit.pose.allFinite() && fit.pose.head<2>().norm() >= options_.min_range_m) {
       StateVec x = StateVec::Zero(dim);

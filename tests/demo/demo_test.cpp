@@ -196,9 +196,9 @@ TEST_F(DemoCommand, ReportsTheGnssDiffBaselineWithTheErrorOfTwoVehiclesGnss) {
   // either vehicle's span of fixes, and those are few.
   std::map<std::uint32_t, std::pair<double, double>> span;
   for (const auto& f : gnss.rows) {
-    auto [it, fresh] = span.try_emplace(f.station, f.time_s, f.time_s);
-    it->second.first = std::min(it->second.first, f.time_s);
-    it->second.second = std::max(it->second.second, f.time_s);
+    auto& [first, last] = span.try_emplace(f.station, f.time_s, f.time_s).first->second;
+    first = std::min(first, f.time_s);
+    last = std::max(last, f.time_s);
   }
   const auto links = ev::read_links_file(run_dir() + "/links.csv");
   std::size_t outside = 0;
